@@ -1,0 +1,351 @@
+//! Reads every `modelDescription/*.xml` (the single source of truth for variables) and generates,
+//! per FMU, `OUT_DIR/<modelIdentifier>_variables.rs`: the GUID, the variable metadata table the
+//! FMI layer checks every call against, and one enum per value type whose variants the model code
+//! must match exhaustively. A variable added to the XML without code, or code naming a variable the
+//! XML lacks, therefore fails the build. The GUID is a hash of the XML's content; a stale one fails
+//! the build too, with the value to write.
+
+use serde::Deserialize;
+use sha2::{Digest, Sha256};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::{env, fs, path::Path};
+
+#[derive(Deserialize)]
+struct ModelDescription {
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation,
+    #[serde(rename = "TypeDefinitions", default)]
+    type_definitions: Option<TypeDefinitions>,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+}
+
+#[derive(Deserialize)]
+struct CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: String,
+}
+
+#[derive(Deserialize)]
+struct TypeDefinitions {
+    #[serde(rename = "SimpleType", default)]
+    simple_types: Vec<SimpleType>,
+}
+
+#[derive(Deserialize)]
+struct SimpleType {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<EnumerationType>,
+}
+
+#[derive(Deserialize)]
+struct EnumerationType {
+    #[serde(rename = "Item", default)]
+    items: Vec<EnumItem>,
+}
+
+#[derive(Deserialize)]
+struct EnumItem {
+    #[serde(rename = "@value")]
+    value: i32,
+}
+
+#[derive(Deserialize)]
+struct ModelVariables {
+    #[serde(rename = "ScalarVariable", default)]
+    variables: Vec<ScalarVariable>,
+}
+
+#[derive(Deserialize)]
+struct ScalarVariable {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@causality")]
+    causality: Option<String>,
+    #[serde(rename = "@variability")]
+    variability: Option<String>,
+    #[serde(rename = "@initial")]
+    initial: Option<String>,
+    #[serde(rename = "Real")]
+    real: Option<TypeAttrs>,
+    #[serde(rename = "Integer")]
+    integer: Option<TypeAttrs>,
+    #[serde(rename = "Boolean")]
+    boolean: Option<TypeAttrs>,
+    #[serde(rename = "Enumeration")]
+    enumeration: Option<TypeAttrs>,
+}
+
+#[derive(Deserialize)]
+struct TypeAttrs {
+    #[serde(rename = "@start")]
+    start: Option<String>,
+    #[serde(rename = "@min")]
+    min: Option<String>,
+    #[serde(rename = "@max")]
+    max: Option<String>,
+    #[serde(rename = "@declaredType")]
+    declared_type: Option<String>,
+}
+
+fn main() {
+    let dir = Path::new("modelDescription");
+    println!("cargo:rerun-if-changed=modelDescription");
+    let mut paths: Vec<_> = fs::read_dir(dir)
+        .expect("modelDescription/ must exist")
+        .map(|e| e.expect("readable directory entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "xml"))
+        .collect();
+    paths.sort();
+    let out_dir = env::var("OUT_DIR").expect("cargo sets OUT_DIR");
+    for path in paths {
+        println!("cargo:rerun-if-changed={}", path.display());
+        let text = fs::read_to_string(&path).expect("readable XML");
+        let md: ModelDescription = quick_xml::de::from_str(&text)
+            .unwrap_or_else(|e| panic!("{}: not a valid modelDescription: {e}", path.display()));
+        check_guid(&path, &text, &md.guid);
+        let code = generate(&path, &md);
+        let out = Path::new(&out_dir).join(format!(
+            "{}_variables.rs",
+            md.co_simulation.model_identifier
+        ));
+        fs::write(out, code).expect("writable OUT_DIR");
+    }
+}
+
+/// The GUID is the SHA-256 of the XML with the guid attribute's value blanked, so any edit to the
+/// description changes it and an FMU binary can never be paired with another XML.
+fn content_guid(text: &str, guid: &str) -> String {
+    let blanked = text.replacen(&format!("guid=\"{guid}\""), "guid=\"\"", 1);
+    let hash = Sha256::digest(blanked.as_bytes());
+    let h: String = hash.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &h[0..8],
+        &h[8..12],
+        &h[12..16],
+        &h[16..20],
+        &h[20..32]
+    )
+}
+
+fn check_guid(path: &Path, text: &str, guid: &str) {
+    let expected = content_guid(text, guid);
+    if guid != expected {
+        panic!(
+            "{}: guid is stale; the content hash says guid=\"{expected}\" (write that into the XML)",
+            path.display()
+        );
+    }
+}
+
+/// `theta_m[2]` -> (`theta_m`, Some(1)); `payload` -> (`payload`, None).
+fn split_name(name: &str) -> (String, Option<usize>) {
+    if let Some(open) = name.find('[') {
+        let index: usize = name[open + 1..name.len() - 1]
+            .parse()
+            .unwrap_or_else(|_| panic!("variable {name}: array index must be a number"));
+        assert!(index >= 1, "variable {name}: FMI array indices start at 1");
+        (name[..open].to_string(), Some(index - 1))
+    } else {
+        (name.to_string(), None)
+    }
+}
+
+/// `theta_m` -> `ThetaM`, `integrator.max_step` -> `IntegratorMaxStep`, `p_L` -> `PL`.
+fn variant_name(base: &str) -> String {
+    base.split(['_', '.'])
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            let mut c = s.chars();
+            let first = c.next().expect("non-empty").to_ascii_uppercase();
+            std::iter::once(first).chain(c).collect::<String>()
+        })
+        .collect()
+}
+
+fn rust_f64(s: &str) -> String {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .unwrap_or_else(|_| panic!("not a real number: {s}"));
+    format!("{v:?}")
+}
+
+fn generate(path: &Path, md: &ModelDescription) -> String {
+    let enums: BTreeMap<&str, (i32, i32)> = md
+        .type_definitions
+        .iter()
+        .flat_map(|t| &t.simple_types)
+        .filter_map(|t| {
+            let e = t.enumeration.as_ref()?;
+            let lo = e.items.iter().map(|i| i.value).min()?;
+            let hi = e.items.iter().map(|i| i.value).max()?;
+            Some((t.name.as_str(), (lo, hi)))
+        })
+        .collect();
+
+    let mut table = String::new();
+    // (type enum, variant) -> list of (vr, index)
+    let mut variants: BTreeMap<(&str, String), Vec<(u32, Option<usize>)>> = BTreeMap::new();
+    let mut seen = BTreeMap::new();
+    for v in &md.model_variables.variables {
+        let (kind, attrs) = match (&v.real, &v.integer, &v.boolean, &v.enumeration) {
+            (Some(a), None, None, None) => ("Real", a),
+            (None, Some(a), None, None) => ("Integer", a),
+            (None, None, Some(a), None) => ("Boolean", a),
+            (None, None, None, Some(a)) => ("Enumeration", a),
+            _ => panic!(
+                "{}: variable {} needs exactly one of Real, Integer, Boolean, Enumeration",
+                path.display(),
+                v.name
+            ),
+        };
+        // Enumerations travel through fmi2Get/SetInteger and share its value-reference space.
+        let api = if kind == "Enumeration" {
+            "Integer"
+        } else {
+            kind
+        };
+        if let Some(other) = seen.insert((api, v.value_reference), v.name.clone()) {
+            panic!(
+                "{}: {} and {} share {api} valueReference {}",
+                path.display(),
+                other,
+                v.name,
+                v.value_reference
+            );
+        }
+        let causality = v.causality.as_deref().unwrap_or("local");
+        let variability = v.variability.as_deref().unwrap_or("continuous");
+        let initial = v.initial.as_deref().unwrap_or(match causality {
+            "parameter" => "exact",
+            "calculatedParameter" | "output" | "local" => "calculated",
+            _ => "none",
+        });
+        let (mut min, mut max) = match kind {
+            "Real" => ("f64::NEG_INFINITY".to_string(), "f64::INFINITY".to_string()),
+            "Boolean" => ("0.0".to_string(), "1.0".to_string()),
+            _ => ("-2147483648.0".to_string(), "2147483647.0".to_string()),
+        };
+        if kind == "Enumeration" {
+            let declared = attrs
+                .declared_type
+                .as_deref()
+                .unwrap_or_else(|| panic!("enumeration {} needs declaredType", v.name));
+            let (lo, hi) = enums
+                .get(declared)
+                .unwrap_or_else(|| panic!("enumeration type {declared} is not defined"));
+            min = format!("{lo:?}.0");
+            max = format!("{hi:?}.0");
+        }
+        if let Some(m) = &attrs.min {
+            min = rust_f64(m);
+        }
+        if let Some(m) = &attrs.max {
+            max = rust_f64(m);
+        }
+        let start = match (&attrs.start, kind) {
+            (None, _) => "None".to_string(),
+            (Some(s), "Boolean") => format!(
+                "Some({})",
+                if s.trim() == "true" || s.trim() == "1" {
+                    "1.0"
+                } else {
+                    "0.0"
+                }
+            ),
+            (Some(s), _) => format!("Some({})", rust_f64(s)),
+        };
+        writeln!(
+            table,
+            "    Variable {{ name: {:?}, value_reference: {}, value_type: ValueType::{api}, \
+             causality: Causality::{}, variability: Variability::{}, initial: Initial::{}, \
+             start: {start}, min: {min}, max: {max} }},",
+            v.name,
+            v.value_reference,
+            variant_name(causality),
+            variant_name(variability),
+            variant_name(initial),
+        )
+        .expect("write to String");
+        let (base, index) = split_name(&v.name);
+        variants
+            .entry((api, variant_name(&base)))
+            .or_default()
+            .push((v.value_reference, index));
+    }
+
+    let mut code = format!(
+        "// Generated by build.rs from {}. Do not edit.\n\
+         use crate::fmi::variables::{{Causality, Initial, ValueType, Variability, Variable}};\n\n\
+         pub const MODEL_IDENTIFIER: &str = {:?};\n\
+         pub const GUID: &str = {:?};\n\n\
+         /// Every variable of the XML, in document order.\n\
+         pub static VARIABLES: &[Variable] = &[\n{table}];\n",
+        path.display(),
+        md.co_simulation.model_identifier,
+        md.guid
+    );
+    for api in ["Real", "Integer", "Boolean"] {
+        let of_type: Vec<_> = variants.iter().filter(|((a, _), _)| *a == api).collect();
+        writeln!(
+            code,
+            "\n/// The {api} variables; arrays carry their 0-based index.\n\
+             #[derive(Clone, Copy, Debug, PartialEq, Eq)]\npub enum {api} {{"
+        )
+        .expect("write");
+        for ((_, variant), members) in &of_type {
+            let is_array = members[0].1.is_some();
+            if members.iter().any(|m| m.1.is_some() != is_array) {
+                panic!("{}: {variant} mixes array and scalar names", path.display());
+            }
+            if is_array {
+                let mut idx: Vec<_> = members.iter().map(|m| m.1.expect("array")).collect();
+                idx.sort();
+                assert!(
+                    idx.iter().enumerate().all(|(i, j)| i == *j),
+                    "{}: array {variant} must have indices 1..=n without gaps",
+                    path.display()
+                );
+                writeln!(code, "    {variant}(usize),").expect("write");
+            } else {
+                writeln!(code, "    {variant},").expect("write");
+            }
+        }
+        writeln!(
+            code,
+            "}}\n\nimpl {api} {{\n    pub fn from_value_reference(vr: u32) -> Option<Self> {{\n        match vr {{"
+        )
+        .expect("write");
+        for ((_, variant), members) in &of_type {
+            for (vr, index) in members.iter() {
+                match index {
+                    Some(i) => writeln!(code, "            {vr} => Some(Self::{variant}({i})),"),
+                    None => writeln!(code, "            {vr} => Some(Self::{variant}),"),
+                }
+                .expect("write");
+            }
+        }
+        writeln!(code, "            _ => None,\n        }}\n    }}\n}}").expect("write");
+        for ((_, variant), members) in &of_type {
+            if members[0].1.is_some() {
+                writeln!(
+                    code,
+                    "/// Length of the `{variant}` array in the XML.\n#[allow(dead_code)]\npub const {}_LEN: usize = {};",
+                    variant.to_ascii_uppercase(),
+                    members.len()
+                )
+                .expect("write");
+            }
+        }
+    }
+    code
+}

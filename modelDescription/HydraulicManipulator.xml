@@ -1,0 +1,350 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="HydraulicManipulator"
+  guid="{0d190ae2-5a1f-6481-96e7-812cecc54dd7}"
+  description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u)."
+  author="hydro-pismc"
+  version="0.1.0"
+  generationTool="hydro-pismc build.rs"
+  variableNamingConvention="structured"
+  numberOfEventIndicators="0">
+  <CoSimulation
+    modelIdentifier="HydraulicManipulator"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="V">
+      <BaseUnit kg="1" m="2" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit rad="1" s="-1"/>
+      <DisplayUnit name="deg/s" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit rad="1" s="-2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-05"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+    </Unit>
+    <Unit name="m3/(s.Pa)">
+      <BaseUnit kg="-1" m="4" s="1"/>
+    </Unit>
+    <Unit name="m3/rad">
+      <BaseUnit m="3" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m/rad3">
+      <BaseUnit kg="1" m="2" s="-2" rad="-3"/>
+    </Unit>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="m/V">
+      <BaseUnit kg="-1" m="-1" s="3" A="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Errors: always reported"/>
+    <Category name="logStatusWarning" description="Warnings: pressure clamp, limit excursions"/>
+    <Category name="logEvents" description="Physical events: limit excursions entered and left, pressure saturation"/>
+    <Category name="logCalls" description="Every FMI call with its arguments"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="1e-4"/>
+  <ModelVariables>
+    <ScalarVariable name="u[1]" valueReference="1" causality="input" variability="continuous" description="Servo-valve command of joint 1 (clamped to +-u_max inside)">
+      <Real unit="V" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="u[2]" valueReference="2" causality="input" variability="continuous" description="Servo-valve command of joint 2 (clamped to +-u_max inside)">
+      <Real unit="V" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="u[3]" valueReference="3" causality="input" variability="continuous" description="Servo-valve command of joint 3 (clamped to +-u_max inside)">
+      <Real unit="V" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_m[1]" valueReference="11" causality="output" variability="continuous" description="Motor angle theta_m (paper state X, 1st entry), joint 1">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_m[2]" valueReference="12" causality="output" variability="continuous" description="Motor angle theta_m (paper state X, 1st entry), joint 2">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_m[3]" valueReference="13" causality="output" variability="continuous" description="Motor angle theta_m (paper state X, 1st entry), joint 3">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_m[1]" valueReference="14" causality="output" variability="continuous" description="Motor speed dtheta_m/dt (paper state X, 2nd entry), joint 1">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_m[2]" valueReference="15" causality="output" variability="continuous" description="Motor speed dtheta_m/dt (paper state X, 2nd entry), joint 2">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_m[3]" valueReference="16" causality="output" variability="continuous" description="Motor speed dtheta_m/dt (paper state X, 2nd entry), joint 3">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha_m[1]" valueReference="17" causality="output" variability="continuous" description="Motor acceleration d2theta_m/dt2 (paper state X, 3rd entry), joint 1">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha_m[2]" valueReference="18" causality="output" variability="continuous" description="Motor acceleration d2theta_m/dt2 (paper state X, 3rd entry), joint 2">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="alpha_m[3]" valueReference="19" causality="output" variability="continuous" description="Motor acceleration d2theta_m/dt2 (paper state X, 3rd entry), joint 3">
+      <Real unit="rad/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[1]" valueReference="20" causality="output" variability="continuous" description="Link angle theta = ng theta_m (upright zero), joint 1">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[2]" valueReference="21" causality="output" variability="continuous" description="Link angle theta = ng theta_m (upright zero), joint 2">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[3]" valueReference="22" causality="output" variability="continuous" description="Link angle theta = ng theta_m (upright zero), joint 3">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega[1]" valueReference="23" causality="output" variability="continuous" description="Link speed, joint 1">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega[2]" valueReference="24" causality="output" variability="continuous" description="Link speed, joint 2">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega[3]" valueReference="25" causality="output" variability="continuous" description="Link speed, joint 3">
+      <Real unit="rad/s" displayUnit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_L[1]" valueReference="26" causality="output" variability="continuous" description="Load pressure P_L, joint 1">
+      <Real unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_L[2]" valueReference="27" causality="output" variability="continuous" description="Load pressure P_L, joint 2">
+      <Real unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_L[3]" valueReference="28" causality="output" variability="continuous" description="Load pressure P_L, joint 3">
+      <Real unit="Pa" displayUnit="bar"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[1]" valueReference="29" causality="output" variability="continuous" description="Link-side joint torque T = M(theta) theta'' + c + g, joint 1">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[2]" valueReference="30" causality="output" variability="continuous" description="Link-side joint torque T = M(theta) theta'' + c + g, joint 2">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau[3]" valueReference="31" causality="output" variability="continuous" description="Link-side joint torque T = M(theta) theta'' + c + g, joint 3">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="payload" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="Payload mp: end effector and load as a point mass at the wrist">
+      <Real unit="kg" min="0.0" max="10.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta0[1]" valueReference="101" causality="parameter" variability="fixed" initial="exact" description="Initial link angle of joint 1; the arm starts at rest in equilibrium">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta0[2]" valueReference="102" causality="parameter" variability="fixed" initial="exact" description="Initial link angle of joint 2; the arm starts at rest in equilibrium">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta0[3]" valueReference="103" causality="parameter" variability="fixed" initial="exact" description="Initial link angle of joint 3; the arm starts at rest in equilibrium">
+      <Real unit="rad" displayUnit="deg" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="m2" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="Upper-arm mass m2 (>= 0)">
+      <Real unit="kg" min="0.0" start="17.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="m3" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="Forearm mass m3 (>= 0)">
+      <Real unit="kg" min="0.0" start="4.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="l2" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="Shoulder-to-elbow length l2 (>= 0)">
+      <Real unit="m" min="0.0" start="0.4318"/>
+    </ScalarVariable>
+    <ScalarVariable name="l3" valueReference="113" causality="parameter" variability="fixed" initial="exact" description="Elbow-to-wrist length l3 (>= 0)">
+      <Real unit="m" min="0.0" start="0.4331"/>
+    </ScalarVariable>
+    <ScalarVariable name="lc2" valueReference="114" causality="parameter" variability="fixed" initial="exact" description="Upper-arm COM distance from the shoulder lc2 (>= 0)">
+      <Real unit="m" min="0.0" start="0.068"/>
+    </ScalarVariable>
+    <ScalarVariable name="lc3" valueReference="115" causality="parameter" variability="fixed" initial="exact" description="Forearm COM distance from the elbow lc3 (>= 0)">
+      <Real unit="m" min="0.0" start="0.07"/>
+    </ScalarVariable>
+    <ScalarVariable name="I1" valueReference="116" causality="parameter" variability="fixed" initial="exact" description="Link 1 inertia about the waist axis I1 (>= 0)">
+      <Real unit="kg.m2" min="0.0" start="0.35"/>
+    </ScalarVariable>
+    <ScalarVariable name="Ia2" valueReference="117" causality="parameter" variability="fixed" initial="exact" description="Link 2 COM inertia along the link Ia2 (>= 0)">
+      <Real unit="kg.m2" min="0.0" start="0.13"/>
+    </ScalarVariable>
+    <ScalarVariable name="In2" valueReference="118" causality="parameter" variability="fixed" initial="exact" description="Link 2 COM inertia, in-plane normal In2 (>= 0)">
+      <Real unit="kg.m2" min="0.0" start="0.524"/>
+    </ScalarVariable>
+    <ScalarVariable name="Ij2" valueReference="119" causality="parameter" variability="fixed" initial="exact" description="Link 2 COM inertia about the joint axis Ij2 (>= 0)">
+      <Real unit="kg.m2" min="0.0" start="0.539"/>
+    </ScalarVariable>
+    <ScalarVariable name="Ia3" valueReference="120" causality="parameter" variability="fixed" initial="exact" description="Link 3 COM inertia along the link Ia3 (>= 0)">
+      <Real unit="kg.m2" min="0.0" start="0.0125"/>
+    </ScalarVariable>
+    <ScalarVariable name="In3" valueReference="121" causality="parameter" variability="fixed" initial="exact" description="Link 3 COM inertia, in-plane normal In3 (>= 0)">
+      <Real unit="kg.m2" min="0.0" start="0.066"/>
+    </ScalarVariable>
+    <ScalarVariable name="Ij3" valueReference="122" causality="parameter" variability="fixed" initial="exact" description="Link 3 COM inertia about the joint axis Ij3 (>= 0)">
+      <Real unit="kg.m2" min="0.0" start="0.066"/>
+    </ScalarVariable>
+    <ScalarVariable name="g0" valueReference="123" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration g0 (>= 0)">
+      <Real unit="m/s2" min="0.0" start="9.81"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta_e" valueReference="124" causality="parameter" variability="fixed" initial="exact" description="Effective bulk modulus of the oil beta_e (> 0)">
+      <Real unit="Pa" start="690000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Vt" valueReference="125" causality="parameter" variability="fixed" initial="exact" description="Total compressed volume Vt (> 0)">
+      <Real unit="m3" start="5e-05"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kt" valueReference="126" causality="parameter" variability="fixed" initial="exact" description="Total leakage coefficient Kt (>= 0)">
+      <Real unit="m3/(s.Pa)" min="0.0" start="1e-12"/>
+    </ScalarVariable>
+    <ScalarVariable name="Dm" valueReference="127" causality="parameter" variability="fixed" initial="exact" description="Motor displacement Dm (> 0)">
+      <Real unit="m3/rad" start="1.6e-06"/>
+    </ScalarVariable>
+    <ScalarVariable name="Jm" valueReference="128" causality="parameter" variability="fixed" initial="exact" description="Motor + gear inertia, motor side Jm (> 0)">
+      <Real unit="kg.m2" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="Bm" valueReference="129" causality="parameter" variability="fixed" initial="exact" description="Viscous damping, motor side Bm (>= 0)">
+      <Real unit="N.m.s/rad" min="0.0" start="0.003"/>
+    </ScalarVariable>
+    <ScalarVariable name="G" valueReference="130" causality="parameter" variability="fixed" initial="exact" description="Torsional spring G (>= 0)">
+      <Real unit="N.m/rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Gn" valueReference="131" causality="parameter" variability="fixed" initial="exact" description="Cubic torsional spring Gn (>= 0)">
+      <Real unit="N.m/rad3" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="ng" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="Inverse gear ratio ng (theta = ng theta_m) (> 0)">
+      <Real unit="1" start="0.1"/>
+    </ScalarVariable>
+    <ScalarVariable name="Cd" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="Valve discharge coefficient Cd (> 0)">
+      <Real unit="1" start="0.61"/>
+    </ScalarVariable>
+    <ScalarVariable name="w" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="Valve area gradient w (> 0)">
+      <Real unit="m" start="0.0024"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="Oil density rho (> 0)">
+      <Real unit="kg/m3" start="870.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Ps" valueReference="136" causality="parameter" variability="fixed" initial="exact" description="Supply pressure Ps (> 0)">
+      <Real unit="Pa" start="21000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="Kv" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="Spool displacement per volt Kv (> 0)">
+      <Real unit="m/V" start="5e-05"/>
+    </ScalarVariable>
+    <ScalarVariable name="u_max" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="Valve command limit u_max (> 0)">
+      <Real unit="V" start="10.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="integrator.max_step" valueReference="150" causality="parameter" variability="fixed" initial="exact" description="Largest classical-RK4 sub-step; each doStep takes ceil(h/max_step) equal sub-steps and lands exactly on t+h">
+      <Real unit="s" start="0.0001"/>
+    </ScalarVariable>
+    <ScalarVariable name="limit_excursion[1]" valueReference="1" causality="output" variability="discrete" description="True while joint 1 is outside its Table 1 angle or speed limit (reported, never clamped)">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="limit_excursion[2]" valueReference="2" causality="output" variability="discrete" description="True while joint 2 is outside its Table 1 angle or speed limit (reported, never clamped)">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="limit_excursion[3]" valueReference="3" causality="output" variability="discrete" description="True while joint 3 is outside its Table 1 angle or speed limit (reported, never clamped)">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="pressure_saturated[1]" valueReference="4" causality="output" variability="discrete" description="True while joint 1's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="pressure_saturated[2]" valueReference="5" causality="output" variability="discrete" description="True while joint 2's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
+      <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="pressure_saturated[3]" valueReference="6" causality="output" variability="discrete" description="True while joint 3's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
+      <Boolean/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="4" dependencies=""/>
+      <Unknown index="5" dependencies=""/>
+      <Unknown index="6" dependencies=""/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies=""/>
+      <Unknown index="20" dependencies=""/>
+      <Unknown index="21" dependencies=""/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="59" dependencies=""/>
+      <Unknown index="60" dependencies=""/>
+      <Unknown index="61" dependencies=""/>
+      <Unknown index="62" dependencies=""/>
+      <Unknown index="63" dependencies=""/>
+      <Unknown index="64" dependencies=""/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="4" dependencies="26 51"/>
+      <Unknown index="5" dependencies="27 51"/>
+      <Unknown index="6" dependencies="28 51"/>
+      <Unknown index="7" dependencies=""/>
+      <Unknown index="8" dependencies=""/>
+      <Unknown index="9" dependencies=""/>
+      <Unknown index="10" dependencies=""/>
+      <Unknown index="11" dependencies=""/>
+      <Unknown index="12" dependencies=""/>
+      <Unknown index="13" dependencies="26"/>
+      <Unknown index="14" dependencies="27"/>
+      <Unknown index="15" dependencies="28"/>
+      <Unknown index="16" dependencies=""/>
+      <Unknown index="17" dependencies=""/>
+      <Unknown index="18" dependencies=""/>
+      <Unknown index="19" dependencies="26 46 49 50 51"/>
+      <Unknown index="20" dependencies="25 27 28 29 30 31 32 33 34 42 46 49 50 51"/>
+      <Unknown index="21" dependencies="25 27 28 30 32 34 42 46 49 50 51"/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies="25 27 28 29 30 31 32 33 34 42"/>
+      <Unknown index="24" dependencies="25 27 28 30 32 34 42"/>
+      <Unknown index="59" dependencies="26"/>
+      <Unknown index="60" dependencies="27"/>
+      <Unknown index="61" dependencies="28"/>
+      <Unknown index="62" dependencies="1 26 46 49 50 51 55"/>
+      <Unknown index="63" dependencies="2 25 27 28 29 30 31 32 33 34 42 46 49 50 51 55"/>
+      <Unknown index="64" dependencies="3 25 27 28 30 32 34 42 46 49 50 51 55"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

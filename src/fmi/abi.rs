@@ -1,0 +1,871 @@
+//! The C ABI, written once for every FMU. `export_fmu!(Model)` in an FMU's cdylib expands to the
+//! full set of FMI 2.0 common and co-simulation functions, each forwarding to a generic shim here.
+//!
+//! This is the only place with `unsafe` pointer handling. Every shim checks its pointers, turns
+//! them into slices, and runs the safe [`Instance`] method inside `catch_unwind`, so no panic
+//! crosses the ABI: a panic is logged, the instance enters the error state, and fmi2Error returns.
+
+use super::fmu_state::Snapshot;
+use super::instance::{Failure, Instance, Status};
+use super::logging::Logger;
+use super::model::FmuModel;
+use fmi_sys::fmi2::*;
+use std::ffi::CStr;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// Marks a live instance; cleared on free so a stale handle is recognised, not trusted.
+const MAGIC: u64 = 0x4859_4452_4f46_4d55; // "HYDROFMU"
+
+/// A larger array count than this cannot be a real request and is refused before it is read.
+const MAX_COUNT: usize = 1 << 20;
+
+pub struct Handle<M: FmuModel> {
+    magic: u64,
+    pub instance: Instance<M>,
+}
+
+pub const TYPES_PLATFORM: &CStr = c"default";
+pub const VERSION: &CStr = c"2.0";
+
+fn status(result: Result<Status, Failure>, log: &Logger) -> fmi2Status {
+    match result {
+        Ok(Status::Ok) => fmi2Status_fmi2OK,
+        Ok(Status::Warning) => fmi2Status_fmi2Warning,
+        Err(message) => {
+            log.error(&message);
+            fmi2Status_fmi2Error
+        }
+    }
+}
+
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// # Safety
+/// `c` must be NULL or a pointer this library returned from `fmi2Instantiate` for `M`.
+unsafe fn handle<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Handle<M>> {
+    let h = (c as *mut Handle<M>).as_mut()?;
+    (h.magic == MAGIC).then_some(h)
+}
+
+/// Runs `f` on the instance behind `c`, catching panics and mapping the result to a status.
+///
+/// # Safety
+/// As for [`handle`].
+pub unsafe fn with_instance<M: FmuModel>(
+    c: fmi2Component,
+    function: &str,
+    f: impl FnOnce(&mut Instance<M>) -> Result<Status, Failure>,
+) -> fmi2Status {
+    let Some(h) = handle::<M>(c) else {
+        return fmi2Status_fmi2Error;
+    };
+    h.instance.log.call(|| function.to_string());
+    match catch_unwind(AssertUnwindSafe(|| f(&mut h.instance))) {
+        Ok(result) => status(result, &h.instance.log),
+        Err(payload) => {
+            h.instance.log.error(&format!(
+                "{function}: internal error ({}); the instance is now in the error state",
+                panic_text(payload.as_ref())
+            ));
+            h.instance.poison();
+            fmi2Status_fmi2Error
+        }
+    }
+}
+
+/// # Safety
+/// `ptr` must be NULL or point to `n` readable `T`.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if ptr.is_null() {
+        return Err(format!("{what} is NULL but its count is {n}"));
+    }
+    if n > MAX_COUNT {
+        return Err(format!("{what}: count {n} is implausibly large"));
+    }
+    Ok(std::slice::from_raw_parts(ptr, n))
+}
+
+/// # Safety
+/// `ptr` must be NULL or point to `n` writable `T`.
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if ptr.is_null() {
+        return Err(format!("{what} is NULL but its count is {n}"));
+    }
+    if n > MAX_COUNT {
+        return Err(format!("{what}: count {n} is implausibly large"));
+    }
+    Ok(std::slice::from_raw_parts_mut(ptr, n))
+}
+
+/// # Safety
+/// `s` must be NULL or a NUL-terminated string.
+unsafe fn string(s: fmi2String) -> Option<String> {
+    (!s.is_null()).then(|| CStr::from_ptr(s).to_string_lossy().into_owned())
+}
+
+/// # Safety
+/// `functions` must be NULL or point to a valid `fmi2CallbackFunctions`; strings NULL or valid.
+pub unsafe fn instantiate<M: FmuModel>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        let Some(callbacks) = functions.as_ref() else {
+            eprintln!(
+                "{}: fmi2Instantiate: functions is NULL",
+                M::MODEL_IDENTIFIER
+            );
+            return std::ptr::null_mut();
+        };
+        let name = string(instance_name).unwrap_or_default();
+        if callbacks.logger.is_none() {
+            eprintln!(
+                "{}: fmi2Instantiate({name}): the logger callback is NULL",
+                M::MODEL_IDENTIFIER
+            );
+            return std::ptr::null_mut();
+        }
+        let log = Logger::new(
+            callbacks.logger,
+            callbacks.componentEnvironment,
+            &name,
+            logging_on != 0,
+        );
+        let refuse = |why: String| {
+            log.error(&format!("fmi2Instantiate: {why}"));
+            std::ptr::null_mut()
+        };
+        if instance_name.is_null() || name.is_empty() {
+            return refuse("instanceName is NULL or empty".into());
+        }
+        if fmu_type != fmi2Type_fmi2CoSimulation {
+            return refuse(format!(
+                "fmuType {fmu_type} is not supported: {} is a Co-Simulation FMU only",
+                M::MODEL_IDENTIFIER
+            ));
+        }
+        match string(guid) {
+            Some(g) if g == M::GUID => {}
+            other => {
+                return refuse(format!(
+                    "GUID {other:?} does not match this binary's {} (modelDescription.xml and binary are from different builds)",
+                    M::GUID
+                ))
+            }
+        }
+        let handle = Box::new(Handle {
+            magic: MAGIC,
+            instance: Instance::<M>::new(log),
+        });
+        Box::into_raw(handle) as fmi2Component
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// # Safety
+/// `c` must be NULL or a live instance of `M`; it is invalid afterwards.
+pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
+    let Some(h) = handle::<M>(c) else { return };
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        h.instance.log.call(|| "fmi2FreeInstance".into());
+        h.magic = 0;
+        let mut h = Box::from_raw(h as *mut Handle<M>);
+        for addr in h.instance.fmu_states.drain(..) {
+            drop(Box::from_raw(addr as *mut Snapshot<M>));
+        }
+    }));
+}
+
+/// # Safety
+/// Pointers NULL or valid for their counts.
+pub unsafe fn set_debug_logging<M: FmuModel>(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2SetDebugLogging", |inst| {
+        let raw = slice(categories, n, "fmi2SetDebugLogging: categories")?;
+        let names = raw
+            .iter()
+            .map(|&p| string(p).ok_or_else(|| "fmi2SetDebugLogging: a category is NULL".into()))
+            .collect::<Result<Vec<_>, Failure>>()?;
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        inst.set_debug_logging(logging_on != 0, &refs)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// Pointers NULL or valid for their counts.
+pub unsafe fn get_values<M: FmuModel, T: Copy, C: Copy>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut C,
+    get: fn(&Instance<M>, &[u32], &mut [T]) -> Result<(), Failure>,
+    convert: fn(T) -> C,
+    zero: T,
+) -> fmi2Status {
+    with_instance::<M>(c, function, |inst| {
+        let vrs = slice(vr, n, &format!("{function}: vr"))?;
+        let out = slice_mut(value, n, &format!("{function}: value"))?;
+        let mut buffer = vec![zero; n];
+        get(inst, vrs, &mut buffer)?;
+        for (o, b) in out.iter_mut().zip(buffer) {
+            *o = convert(b);
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// Pointers NULL or valid for their counts.
+pub unsafe fn set_values<M: FmuModel, T: Copy, C: Copy>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const C,
+    set: fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Failure>,
+    convert: fn(C) -> T,
+) -> fmi2Status {
+    with_instance::<M>(c, function, |inst| {
+        let vrs = slice(vr, n, &format!("{function}: vr"))?;
+        let values = slice(value, n, &format!("{function}: value"))?;
+        let converted: Vec<T> = values.iter().map(|&v| convert(v)).collect();
+        set(inst, vrs, &converted)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// The fast path for fmi2GetReal/fmi2SetReal: no conversion buffer.
+///
+/// # Safety
+/// Pointers NULL or valid for their counts.
+pub unsafe fn get_real<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2GetReal", |inst| {
+        let vrs = slice(vr, n, "fmi2GetReal: vr")?;
+        let out = slice_mut(value, n, "fmi2GetReal: value")?;
+        inst.get_reals(vrs, out)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// Pointers NULL or valid for their counts.
+pub unsafe fn set_real<M: FmuModel>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2SetReal", |inst| {
+        let vrs = slice(vr, n, "fmi2SetReal: vr")?;
+        let values = slice(value, n, "fmi2SetReal: value")?;
+        inst.set_reals(vrs, values)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// This model family has no String variables: any reference is unknown.
+///
+/// # Safety
+/// Pointers NULL or valid for their counts.
+pub unsafe fn strings<M: FmuModel>(
+    c: fmi2Component,
+    function: &'static str,
+    call: super::state_machine::Call,
+    vr: *const fmi2ValueReference,
+    n: usize,
+) -> fmi2Status {
+    with_instance::<M>(c, function, |inst| {
+        inst.require(call, function)?;
+        match slice(vr, n, &format!("{function}: vr"))?.first() {
+            None => Ok(Status::Ok),
+            Some(vr) => Err(format!(
+                "{function}: unknown value reference {vr} ({} has no String variables)",
+                M::MODEL_IDENTIFIER
+            )),
+        }
+    })
+}
+
+/// # Safety
+/// `state` NULL or a valid pointer to an `fmi2FMUstate`.
+pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    with_instance::<M>(c, "fmi2GetFMUstate", |inst| {
+        let slot = state.as_mut().ok_or("fmi2GetFMUstate: FMUstate is NULL")?;
+        let snapshot = inst.snapshot("fmi2GetFMUstate")?;
+        store_snapshot(inst, slot, snapshot, "fmi2GetFMUstate")
+    })
+}
+
+/// Writes into an existing state of this instance, or hands out a new one.
+unsafe fn store_snapshot<M: FmuModel>(
+    inst: &mut Instance<M>,
+    slot: &mut fmi2FMUstate,
+    snapshot: Snapshot<M>,
+    function: &str,
+) -> Result<Status, Failure> {
+    if slot.is_null() {
+        let ptr = Box::into_raw(Box::new(snapshot));
+        inst.fmu_states.push(ptr as usize);
+        *slot = ptr as fmi2FMUstate;
+    } else {
+        let existing = owned_state(inst, *slot, function)?;
+        *existing = snapshot;
+    }
+    Ok(Status::Ok)
+}
+
+/// The FMU state behind `state`, if this instance handed it out and has not freed it.
+unsafe fn owned_state<'a, M: FmuModel>(
+    inst: &Instance<M>,
+    state: fmi2FMUstate,
+    function: &str,
+) -> Result<&'a mut Snapshot<M>, Failure> {
+    if state.is_null() {
+        return Err(format!("{function}: FMUstate is NULL"));
+    }
+    if !inst.fmu_states.contains(&(state as usize)) {
+        return Err(format!(
+            "{function}: FMUstate {state:p} was not created by this instance (or was freed)"
+        ));
+    }
+    Ok(&mut *(state as *mut Snapshot<M>))
+}
+
+/// # Safety
+/// `state` any value; it is only dereferenced if this instance owns it.
+pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    with_instance::<M>(c, "fmi2SetFMUstate", |inst| {
+        let snapshot = owned_state(inst, state, "fmi2SetFMUstate")?.clone();
+        inst.restore(&snapshot)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// `state` NULL or a valid pointer to an `fmi2FMUstate`.
+pub unsafe fn free_fmu_state<M: FmuModel>(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2FreeFMUstate", |inst| {
+        inst.require(super::state_machine::Call::FmuState, "fmi2FreeFMUstate")?;
+        let slot = state.as_mut().ok_or("fmi2FreeFMUstate: FMUstate is NULL")?;
+        if slot.is_null() {
+            return Ok(Status::Ok); // the standard: a NULL state is ignored
+        }
+        owned_state(inst, *slot, "fmi2FreeFMUstate")?;
+        inst.fmu_states.retain(|&a| a != *slot as usize);
+        drop(Box::from_raw(*slot as *mut Snapshot<M>));
+        *slot = std::ptr::null_mut();
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// `size` NULL or writable; `state` any value.
+pub unsafe fn serialized_size<M: FmuModel>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2SerializedFMUstateSize", |inst| {
+        inst.require(
+            super::state_machine::Call::FmuState,
+            "fmi2SerializedFMUstateSize",
+        )?;
+        let size = size
+            .as_mut()
+            .ok_or("fmi2SerializedFMUstateSize: size is NULL")?;
+        let bytes = owned_state(inst, state, "fmi2SerializedFMUstateSize")?.encode()?;
+        *size = bytes.len();
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// `bytes` NULL or writable for `size`; `state` any value.
+pub unsafe fn serialize<M: FmuModel>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2SerializeFMUstate", |inst| {
+        inst.require(
+            super::state_machine::Call::FmuState,
+            "fmi2SerializeFMUstate",
+        )?;
+        let encoded = owned_state(inst, state, "fmi2SerializeFMUstate")?.encode()?;
+        if size < encoded.len() {
+            return Err(format!(
+                "fmi2SerializeFMUstate: size {size} is smaller than the state's {} bytes",
+                encoded.len()
+            ));
+        }
+        let out = slice_mut(
+            bytes as *mut u8,
+            encoded.len(),
+            "fmi2SerializeFMUstate: serializedState",
+        )?;
+        out.copy_from_slice(&encoded);
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// `bytes` NULL or readable for `size`; `state` NULL or a valid pointer to an `fmi2FMUstate`.
+pub unsafe fn deserialize<M: FmuModel>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2DeSerializeFMUstate", |inst| {
+        let slot = state
+            .as_mut()
+            .ok_or("fmi2DeSerializeFMUstate: FMUstate is NULL")?;
+        if size == 0 {
+            return Err("fmi2DeSerializeFMUstate: size is 0".into());
+        }
+        let raw = slice(
+            bytes as *const u8,
+            size,
+            "fmi2DeSerializeFMUstate: serializedState",
+        )?;
+        let snapshot = inst.deserialize(raw)?;
+        store_snapshot(inst, slot, snapshot, "fmi2DeSerializeFMUstate")
+    })
+}
+
+/// # Safety
+/// `c` NULL or a live instance of `M`.
+pub unsafe fn unsupported<M: FmuModel>(
+    c: fmi2Component,
+    function: &'static str,
+    call: super::state_machine::Call,
+    why: &'static str,
+) -> fmi2Status {
+    with_instance::<M>(c, function, |inst| {
+        inst.require(call, function)?;
+        Err(format!("{function}: not supported ({why})"))
+    })
+}
+
+/// # Safety
+/// `c` NULL or a live instance of `M`; `out` NULL or writable.
+pub unsafe fn status_query<M: FmuModel, T>(
+    c: fmi2Component,
+    function: &'static str,
+    out: *mut T,
+    query: impl FnOnce(&Instance<M>) -> Result<T, Failure>,
+) -> fmi2Status {
+    with_instance::<M>(c, function, |inst| {
+        let slot = out
+            .as_mut()
+            .ok_or_else(|| format!("{function}: value is NULL"))?;
+        *slot = query(inst)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// Expands to every FMI 2.0 common and co-simulation function for the model type `$model`.
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        mod fmi2_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            use super::*;
+            use $crate::fmi::abi;
+            use $crate::fmi::state_machine::Call;
+            use $crate::fmi::Instance;
+            use $crate::fmi_sys::fmi2::*;
+            type M = $model;
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
+                abi::TYPES_PLATFORM.as_ptr()
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
+                abi::VERSION.as_ptr()
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: fmi2Component,
+                on: fmi2Boolean,
+                n: usize,
+                cats: *const fmi2String,
+            ) -> fmi2Status {
+                abi::set_debug_logging::<M>(c, on, n, cats)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: fmi2String,
+                kind: fmi2Type,
+                guid: fmi2String,
+                _resources: fmi2String,
+                functions: *const fmi2CallbackFunctions,
+                _visible: fmi2Boolean,
+                logging_on: fmi2Boolean,
+            ) -> fmi2Component {
+                abi::instantiate::<M>(name, kind, guid, functions, logging_on)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+                abi::free_instance::<M>(c)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: fmi2Component,
+                _tol_defined: fmi2Boolean,
+                _tol: fmi2Real,
+                start: fmi2Real,
+                stop_defined: fmi2Boolean,
+                stop: fmi2Real,
+            ) -> fmi2Status {
+                abi::with_instance::<M>(c, "fmi2SetupExperiment", |i| {
+                    i.setup_experiment(start, (stop_defined != 0).then_some(stop))
+                        .map(|()| abi::OK)
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+                abi::with_instance::<M>(c, "fmi2EnterInitializationMode", |i| {
+                    i.enter_initialization_mode().map(|()| abi::OK)
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+                abi::with_instance::<M>(c, "fmi2ExitInitializationMode", |i| {
+                    i.exit_initialization_mode().map(|()| abi::OK)
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+                abi::with_instance::<M>(c, "fmi2Terminate", |i| i.terminate().map(|()| abi::OK))
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+                abi::with_instance::<M>(c, "fmi2Reset", |i| i.reset().map(|()| abi::OK))
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
+                abi::get_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                abi::get_values::<M, i32, fmi2Integer>(
+                    c,
+                    "fmi2GetInteger",
+                    vr,
+                    n,
+                    v,
+                    Instance::<M>::get_integers,
+                    |x| x,
+                    0,
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                abi::get_values::<M, bool, fmi2Boolean>(
+                    c,
+                    "fmi2GetBoolean",
+                    vr,
+                    n,
+                    v,
+                    Instance::<M>::get_booleans,
+                    |x| x as fmi2Boolean,
+                    false,
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                _v: *mut fmi2String,
+            ) -> fmi2Status {
+                abi::strings::<M>(c, "fmi2GetString", Call::Get, vr, n)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Real,
+            ) -> fmi2Status {
+                abi::set_real::<M>(c, vr, n, v)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Integer,
+            ) -> fmi2Status {
+                abi::set_values::<M, i32, fmi2Integer>(
+                    c,
+                    "fmi2SetInteger",
+                    vr,
+                    n,
+                    v,
+                    Instance::<M>::set_integers,
+                    |x| x,
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                v: *const fmi2Boolean,
+            ) -> fmi2Status {
+                abi::set_values::<M, bool, fmi2Boolean>(
+                    c,
+                    "fmi2SetBoolean",
+                    vr,
+                    n,
+                    v,
+                    Instance::<M>::set_booleans,
+                    |x| x != 0,
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                n: usize,
+                _v: *const fmi2String,
+            ) -> fmi2Status {
+                abi::strings::<M>(c, "fmi2SetString", Call::Set, vr, n)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                abi::get_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+            ) -> fmi2Status {
+                abi::set_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(
+                c: fmi2Component,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                abi::free_fmu_state::<M>(c, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                size: *mut usize,
+            ) -> fmi2Status {
+                abi::serialized_size::<M>(c, s, size)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+                bytes: *mut fmi2Byte,
+                size: usize,
+            ) -> fmi2Status {
+                abi::serialize::<M>(c, s, bytes, size)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: fmi2Component,
+                bytes: *const fmi2Byte,
+                size: usize,
+                s: *mut fmi2FMUstate,
+            ) -> fmi2Status {
+                abi::deserialize::<M>(c, bytes, size, s)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: fmi2Component,
+                _u: *const fmi2ValueReference,
+                _nu: usize,
+                _k: *const fmi2ValueReference,
+                _nk: usize,
+                _dk: *const fmi2Real,
+                _du: *mut fmi2Real,
+            ) -> fmi2Status {
+                abi::unsupported::<M>(
+                    c,
+                    "fmi2GetDirectionalDerivative",
+                    Call::GetDirectionalDerivative,
+                    "providesDirectionalDerivative=\"false\"",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _n: usize,
+                _o: *const fmi2Integer,
+                _v: *const fmi2Real,
+            ) -> fmi2Status {
+                abi::unsupported::<M>(
+                    c,
+                    "fmi2SetRealInputDerivatives",
+                    Call::SetRealInputDerivatives,
+                    "canInterpolateInputs=\"false\"",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: fmi2Component,
+                _vr: *const fmi2ValueReference,
+                _n: usize,
+                _o: *const fmi2Integer,
+                _v: *mut fmi2Real,
+            ) -> fmi2Status {
+                abi::unsupported::<M>(
+                    c,
+                    "fmi2GetRealOutputDerivatives",
+                    Call::GetRealOutputDerivatives,
+                    "maxOutputDerivativeOrder=\"0\"",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DoStep(
+                c: fmi2Component,
+                t: fmi2Real,
+                h: fmi2Real,
+                _no_prior: fmi2Boolean,
+            ) -> fmi2Status {
+                abi::with_instance::<M>(c, "fmi2DoStep", |i| i.do_step(t, h))
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+                abi::unsupported::<M>(
+                    c,
+                    "fmi2CancelStep",
+                    Call::CancelStep,
+                    "doStep is synchronous",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStatus(
+                c: fmi2Component,
+                _k: fmi2StatusKind,
+                _v: *mut fmi2Status,
+            ) -> fmi2Status {
+                abi::unsupported::<M>(
+                    c,
+                    "fmi2GetStatus",
+                    Call::GetStatus,
+                    "no asynchronous step is ever pending",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Real,
+            ) -> fmi2Status {
+                abi::status_query::<M, fmi2Real>(c, "fmi2GetRealStatus", v, |i| {
+                    if k == fmi2StatusKind_fmi2LastSuccessfulTime {
+                        i.last_successful_time()
+                    } else {
+                        Err(format!(
+                            "fmi2GetRealStatus: status kind {k} has no Real value"
+                        ))
+                    }
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: fmi2Component,
+                _k: fmi2StatusKind,
+                _v: *mut fmi2Integer,
+            ) -> fmi2Status {
+                abi::unsupported::<M>(
+                    c,
+                    "fmi2GetIntegerStatus",
+                    Call::GetStatus,
+                    "FMI 2.0 defines no Integer status",
+                )
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: fmi2Component,
+                k: fmi2StatusKind,
+                v: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                abi::status_query::<M, fmi2Boolean>(c, "fmi2GetBooleanStatus", v, |i| {
+                    if k == fmi2StatusKind_fmi2Terminated {
+                        i.terminated_status().map(fmi2Boolean::from)
+                    } else {
+                        Err(format!(
+                            "fmi2GetBooleanStatus: status kind {k} has no Boolean value"
+                        ))
+                    }
+                })
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: fmi2Component,
+                _k: fmi2StatusKind,
+                _v: *mut fmi2String,
+            ) -> fmi2Status {
+                abi::unsupported::<M>(
+                    c,
+                    "fmi2GetStringStatus",
+                    Call::GetStatus,
+                    "no asynchronous step is ever pending",
+                )
+            }
+        }
+    };
+}
+
+/// `Ok(Status::Ok)` for the macro's one-liners.
+pub const OK: Status = Status::Ok;

@@ -1,0 +1,409 @@
+//! One FMU instance: the state machine, value dispatch and FMU-state handling, in safe Rust.
+//! The ABI shims in [`super::abi`] turn raw pointers into slices and call these methods; every
+//! method checks the call order first and refuses bad arguments before it changes anything.
+
+use super::fmu_state::Snapshot;
+use super::logging::{Category, Logger};
+use super::model::FmuModel;
+use super::state_machine::{allowed, Call, FmiState};
+use super::variables::{find, Causality, ValueType, Variable};
+
+/// How a successful call ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    Warning,
+}
+
+/// A refused or failed call: its message is logged as an error and the call returns fmi2Error.
+pub type Failure = String;
+
+/// A communication point must match the instance's time to this relative tolerance.
+pub const TIME_TOLERANCE: f64 = 1e-9;
+
+pub struct Instance<M: FmuModel> {
+    pub log: Logger,
+    state: FmiState,
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    model: M,
+    /// Addresses of the FMU states this instance handed out and has not freed; a pointer not in
+    /// this list is refused without being dereferenced.
+    pub(crate) fmu_states: Vec<usize>,
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// A new instance with every variable at its XML start value.
+    pub fn new(log: Logger) -> Self {
+        Instance {
+            log,
+            state: FmiState::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            model: with_start_values(M::new()),
+            fmu_states: Vec::new(),
+        }
+    }
+
+    pub fn state(&self) -> FmiState {
+        self.state
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// After a panic inside a call nothing about the model can be trusted any more.
+    pub fn poison(&mut self) {
+        self.state = FmiState::Error;
+    }
+
+    /// The one place the state machine is enforced.
+    pub fn require(&self, call: Call, function: &str) -> Result<(), Failure> {
+        if allowed(call, self.state) {
+            Ok(())
+        } else {
+            Err(format!(
+                "{function}: illegal call sequence: not allowed in state {:?}",
+                self.state
+            ))
+        }
+    }
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), Failure> {
+        self.require(Call::SetDebugLogging, "fmi2SetDebugLogging")?;
+        let parsed = categories
+            .iter()
+            .map(|name| {
+                Category::from_name(name)
+                    .ok_or_else(|| format!("fmi2SetDebugLogging: unknown log category \"{name}\""))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        if parsed.is_empty() {
+            self.log.set_all(on);
+        }
+        for c in parsed {
+            self.log.set(c, on);
+        }
+        Ok(())
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Result<(), Failure> {
+        self.require(Call::SetupExperiment, "fmi2SetupExperiment")?;
+        if !start_time.is_finite() {
+            return Err(format!(
+                "fmi2SetupExperiment: startTime = {start_time} is not finite"
+            ));
+        }
+        if let Some(stop) = stop_time {
+            if stop.is_nan() || stop < start_time {
+                return Err(format!(
+                    "fmi2SetupExperiment: stopTime = {stop} is before startTime = {start_time}"
+                ));
+            }
+        }
+        self.start_time = start_time;
+        self.time = start_time;
+        self.stop_time = stop_time;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Result<(), Failure> {
+        self.require(Call::EnterInitializationMode, "fmi2EnterInitializationMode")?;
+        self.state = FmiState::InitializationMode;
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Result<(), Failure> {
+        self.require(Call::ExitInitializationMode, "fmi2ExitInitializationMode")?;
+        let mut model = self.model.clone();
+        model
+            .initialize(self.start_time, &self.log)
+            .map_err(|e| format!("fmi2ExitInitializationMode: {e}"))?;
+        self.model = model;
+        self.time = self.start_time;
+        self.state = FmiState::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Result<(), Failure> {
+        self.require(Call::Terminate, "fmi2Terminate")?;
+        self.state = FmiState::Terminated;
+        Ok(())
+    }
+
+    pub fn reset(&mut self) -> Result<(), Failure> {
+        self.require(Call::Reset, "fmi2Reset")?;
+        self.model = with_start_values(M::new());
+        self.state = FmiState::Instantiated;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        Ok(())
+    }
+
+    fn lookup(
+        &self,
+        value_type: ValueType,
+        vr: u32,
+        function: &str,
+    ) -> Result<&'static Variable, Failure> {
+        find(M::VARIABLES, value_type, vr).ok_or_else(|| {
+            format!(
+                "{function}: unknown value reference {vr} (no {value_type:?} variable of {} has it)",
+                M::MODEL_IDENTIFIER
+            )
+        })
+    }
+
+    /// Validates every reference before writing any output.
+    fn get_values<T>(
+        &self,
+        value_type: ValueType,
+        function: &str,
+        vrs: &[u32],
+        out: &mut [T],
+        get: impl Fn(&M, u32) -> T,
+    ) -> Result<(), Failure> {
+        self.require(Call::Get, function)?;
+        for &vr in vrs {
+            self.lookup(value_type, vr, function)?;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = get(&self.model, vr);
+        }
+        Ok(())
+    }
+
+    pub fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), Failure> {
+        self.get_values(ValueType::Real, "fmi2GetReal", vrs, out, M::get_real)
+    }
+
+    pub fn get_integers(&self, vrs: &[u32], out: &mut [i32]) -> Result<(), Failure> {
+        self.get_values(
+            ValueType::Integer,
+            "fmi2GetInteger",
+            vrs,
+            out,
+            M::get_integer,
+        )
+    }
+
+    pub fn get_booleans(&self, vrs: &[u32], out: &mut [bool]) -> Result<(), Failure> {
+        self.get_values(
+            ValueType::Boolean,
+            "fmi2GetBoolean",
+            vrs,
+            out,
+            M::get_boolean,
+        )
+    }
+
+    /// Checks every (reference, value) pair — known, settable now, finite, in range, and the
+    /// model's own rule — and only then writes them all, so a refused call changes nothing.
+    fn set_values<T: Copy + Into<Number>>(
+        &mut self,
+        value_type: ValueType,
+        function: &str,
+        vrs: &[u32],
+        values: &[T],
+        check: impl Fn(&M, u32, T) -> Result<(), String>,
+        set: impl Fn(&mut M, u32, T),
+    ) -> Result<(), Failure> {
+        self.require(Call::Set, function)?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let var = self.lookup(value_type, vr, function)?;
+            if !var.settable_in(self.state) {
+                return Err(format!(
+                    "{function}: {} ({:?}, {:?}) cannot be set in state {:?}",
+                    var.name, var.causality, var.variability, self.state
+                ));
+            }
+            var.check_range(value.into().0)
+                .and_then(|()| check(&self.model, vr, value))
+                .map_err(|e| format!("{function}: {e}; the value is unchanged"))?;
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            set(&mut self.model, vr, value);
+        }
+        Ok(())
+    }
+
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Failure> {
+        self.set_values(
+            ValueType::Real,
+            "fmi2SetReal",
+            vrs,
+            values,
+            M::check_real,
+            M::set_real,
+        )
+    }
+
+    pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Failure> {
+        self.set_values(
+            ValueType::Integer,
+            "fmi2SetInteger",
+            vrs,
+            values,
+            |_, _, _| Ok(()),
+            M::set_integer,
+        )
+    }
+
+    pub fn set_booleans(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), Failure> {
+        self.set_values(
+            ValueType::Boolean,
+            "fmi2SetBoolean",
+            vrs,
+            values,
+            |_, _, _| Ok(()),
+            M::set_boolean,
+        )
+    }
+
+    pub fn do_step(&mut self, current_point: f64, h: f64) -> Result<Status, Failure> {
+        self.require(Call::DoStep, "fmi2DoStep")?;
+        let tolerance = TIME_TOLERANCE * self.time.abs().max(1.0);
+        if !current_point.is_finite() || (current_point - self.time).abs() > tolerance {
+            return Err(format!(
+                "fmi2DoStep: currentCommunicationPoint = {current_point} is not the instance's time {}",
+                self.time
+            ));
+        }
+        if !h.is_finite() || h <= 0.0 {
+            return Err(format!(
+                "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if current_point + h > stop + tolerance {
+                return Err(format!(
+                    "fmi2DoStep: the step to {} passes the stop time {stop}",
+                    current_point + h
+                ));
+            }
+        }
+        self.model
+            .check_step(h)
+            .map_err(|e| format!("fmi2DoStep: {e}"))?;
+        if let Err(e) = self.model.do_step(current_point, h, &self.log) {
+            // The model is unchanged, but the run cannot go on: only inspection, reset, restoring
+            // an FMU state or freeing the instance remain allowed.
+            self.state = FmiState::Error;
+            return Err(format!("fmi2DoStep at t = {current_point}: {e}"));
+        }
+        self.time = current_point + h;
+        Ok(Status::Ok)
+    }
+
+    pub fn snapshot(&self, function: &str) -> Result<Snapshot<M>, Failure> {
+        self.require(Call::FmuState, function)?;
+        Ok(Snapshot {
+            state: self.state,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            model: self.model.clone(),
+        })
+    }
+
+    pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
+        self.require(Call::FmuState, "fmi2SetFMUstate")?;
+        self.state = snapshot.state;
+        self.time = snapshot.time;
+        self.start_time = snapshot.start_time;
+        self.stop_time = snapshot.stop_time;
+        self.model = snapshot.model.clone();
+        Ok(())
+    }
+
+    /// Decodes a serialized state and checks every variable of it against the XML's rules.
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, Failure> {
+        self.require(Call::FmuState, "fmi2DeSerializeFMUstate")?;
+        let snapshot =
+            Snapshot::<M>::decode(bytes).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
+        validate_snapshot(&snapshot).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
+        Ok(snapshot)
+    }
+
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
+    pub fn last_successful_time(&self) -> Result<f64, Failure> {
+        self.require(Call::GetStatus, "fmi2GetRealStatus")?;
+        Ok(self.time)
+    }
+
+    /// fmi2GetBooleanStatus(fmi2Terminated): this FMU never asks the master to stop.
+    pub fn terminated_status(&self) -> Result<bool, Failure> {
+        self.require(Call::GetStatus, "fmi2GetBooleanStatus")?;
+        Ok(false)
+    }
+}
+
+/// A set value seen as a number, for the range check every type shares.
+pub struct Number(f64);
+
+impl From<f64> for Number {
+    fn from(v: f64) -> Self {
+        Number(v)
+    }
+}
+
+impl From<i32> for Number {
+    fn from(v: i32) -> Self {
+        Number(f64::from(v))
+    }
+}
+
+impl From<bool> for Number {
+    fn from(v: bool) -> Self {
+        Number(f64::from(u8::from(v)))
+    }
+}
+
+fn with_start_values<M: FmuModel>(mut model: M) -> M {
+    for v in M::VARIABLES {
+        let Some(start) = v.start else { continue };
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+            continue;
+        }
+        match v.value_type {
+            ValueType::Real => model.set_real(v.value_reference, start),
+            ValueType::Integer => model.set_integer(v.value_reference, start as i32),
+            ValueType::Boolean => model.set_boolean(v.value_reference, start != 0.0),
+        }
+    }
+    model
+}
+
+/// A decoded state must satisfy what `fmi2SetXXX` would have enforced, plus the model's rules.
+fn validate_snapshot<M: FmuModel>(s: &Snapshot<M>) -> Result<(), String> {
+    if !s.time.is_finite() || !s.start_time.is_finite() {
+        return Err("time is not finite".into());
+    }
+    for v in M::VARIABLES {
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+            continue;
+        }
+        let value = match v.value_type {
+            ValueType::Real => s.model.get_real(v.value_reference),
+            ValueType::Integer => f64::from(s.model.get_integer(v.value_reference)),
+            ValueType::Boolean => f64::from(u8::from(s.model.get_boolean(v.value_reference))),
+        };
+        v.check_range(value)?;
+        if v.value_type == ValueType::Real {
+            s.model.check_real(v.value_reference, value)?;
+        }
+    }
+    s.model.validate()
+}

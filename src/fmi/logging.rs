@@ -1,0 +1,164 @@
+//! Logging through the host's `fmi2CallbackLogger`, honouring `fmi2SetDebugLogging` per category.
+//! Errors are always reported. Messages are passed as a printf format with every `%` doubled, so a
+//! `%` in a message is never read as a directive, and interior NULs are replaced.
+
+use fmi_sys::fmi2::{
+    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Error,
+    fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
+};
+use std::ffi::CString;
+
+/// The log categories declared in every model description.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    Error,
+    Warning,
+    Events,
+    Calls,
+}
+
+impl Category {
+    pub const ALL: [Category; 4] = [
+        Category::Error,
+        Category::Warning,
+        Category::Events,
+        Category::Calls,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Category::Error => "logStatusError",
+            Category::Warning => "logStatusWarning",
+            Category::Events => "logEvents",
+            Category::Calls => "logCalls",
+        }
+    }
+
+    fn bit(self) -> u8 {
+        1 << (self as u8)
+    }
+
+    pub fn from_name(name: &str) -> Option<Category> {
+        Category::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// A message the model hands to the layer; the layer decides whether it reaches the host.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Message {
+    pub category: Category,
+    pub text: String,
+}
+
+impl Message {
+    pub fn warning(text: impl Into<String>) -> Self {
+        Message {
+            category: Category::Warning,
+            text: text.into(),
+        }
+    }
+    pub fn event(text: impl Into<String>) -> Self {
+        Message {
+            category: Category::Events,
+            text: text.into(),
+        }
+    }
+}
+
+/// Per-instance logger: the callback, its environment, and which categories are switched on.
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    environment: fmi2ComponentEnvironment,
+    instance_name: CString,
+    enabled: u8,
+}
+
+// SAFETY: the environment pointer is only passed back to the host's own callback, which the
+// standard requires to be callable for this instance from the thread that calls the instance.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        let mut logger = Logger {
+            callback,
+            environment,
+            instance_name: to_c_string(instance_name),
+            enabled: Category::Error.bit(),
+        };
+        logger.set_all(logging_on);
+        logger
+    }
+
+    /// A logger that discards everything but keeps the rules (for tests and benchmarks).
+    pub fn silent() -> Self {
+        Logger::new(None, std::ptr::null_mut(), "", false)
+    }
+
+    /// `loggingOn` for all categories (nCategories = 0 in fmi2SetDebugLogging).
+    pub fn set_all(&mut self, on: bool) {
+        self.enabled = if on { 0xff } else { Category::Error.bit() };
+    }
+
+    pub fn set(&mut self, category: Category, on: bool) {
+        if on {
+            self.enabled |= category.bit();
+        } else if category != Category::Error {
+            self.enabled &= !category.bit();
+        }
+    }
+
+    pub fn is_enabled(&self, category: Category) -> bool {
+        self.enabled & category.bit() != 0
+    }
+
+    pub fn error(&self, text: &str) {
+        self.emit(fmi2Status_fmi2Error, Category::Error, text);
+    }
+
+    pub fn log(&self, message: &Message) {
+        let status = match message.category {
+            Category::Error => fmi2Status_fmi2Error,
+            Category::Warning => fmi2Status_fmi2Warning,
+            Category::Events | Category::Calls => fmi2Status_fmi2OK,
+        };
+        self.emit(status, message.category, &message.text);
+    }
+
+    pub fn call(&self, text: impl FnOnce() -> String) {
+        if self.is_enabled(Category::Calls) {
+            self.emit(fmi2Status_fmi2OK, Category::Calls, &text());
+        }
+    }
+
+    fn emit(&self, status: fmi2Status, category: Category, text: &str) {
+        if !self.is_enabled(category) {
+            return;
+        }
+        let Some(callback) = self.callback else {
+            return;
+        };
+        let format = to_c_string(&text.replace('%', "%%"));
+        let category = to_c_string(category.name());
+        // SAFETY: all strings are valid NUL-terminated C strings that outlive the call; the
+        // format has no unescaped directive, so the callee reads no variadic argument.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                status,
+                category.as_ptr(),
+                format.as_ptr(),
+            );
+        }
+    }
+}
+
+/// Interior NULs would truncate a C string; replace them rather than fail.
+pub fn to_c_string(text: &str) -> CString {
+    CString::new(text.replace('\0', "\u{fffd}")).unwrap_or_default()
+}

@@ -1,0 +1,52 @@
+//! What an FMU's model provides to the layer: a plain struct behind this trait. The layer does
+//! every FMI check (call order, value references, types, ranges, NaN) before calling these, so an
+//! implementation only moves values and does physics or control.
+
+use super::logging::Logger;
+use super::variables::Variable;
+use serde::{de::DeserializeOwned, Serialize};
+
+pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
+    /// From the generated table (`<Model>_variables.rs`).
+    const MODEL_IDENTIFIER: &'static str;
+    const GUID: &'static str;
+    const VARIABLES: &'static [Variable];
+
+    /// A fresh model; the layer then writes every XML start value through the setters.
+    fn new() -> Self;
+
+    // Value access. `vr` is known to be a variable of that type (the layer looked it up).
+    fn get_real(&self, vr: u32) -> f64;
+    fn set_real(&mut self, vr: u32, value: f64);
+    fn get_integer(&self, _vr: u32) -> i32 {
+        0
+    }
+    fn set_integer(&mut self, _vr: u32, _value: i32) {}
+    fn get_boolean(&self, vr: u32) -> bool;
+    fn set_boolean(&mut self, _vr: u32, _value: bool) {}
+
+    /// Checks beyond the XML's [min, max] (a strict `> 0`, say), before anything is written.
+    fn check_real(&self, _vr: u32, _value: f64) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// At fmi2ExitInitializationMode: validate the parameter set as a whole and compute the
+    /// initial state. An error names the offending parameter; the instance stays in
+    /// initialization mode so the caller can correct it.
+    fn initialize(&mut self, start_time: f64, log: &Logger) -> Result<(), String>;
+
+    /// Refuse a step the model cannot take sensibly (e.g. one needing 10⁹ sub-steps), before
+    /// anything changes; a refusal leaves the instance usable.
+    fn check_step(&self, _h: f64) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Advance from `time` to `time + h` with the inputs held. On error the model must be
+    /// left as it was before the call.
+    fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), String>;
+
+    /// Whole-model consistency of a deserialized FMU state, beyond each variable's range.
+    fn validate(&self) -> Result<(), String> {
+        Ok(())
+    }
+}

@@ -1,0 +1,83 @@
+//! The integrated plant of MODEL.md §4 (link dynamics + actuators, 9 states).
+//!
+//! (Jm I + ng² M(θ)) θ̈m = Dm PL − Bm ωm − G θm − Gn θm³ − ng (c(θ, θ̇) + g(θ))
+//! ṖL = (4βe/Vt) (Kq xv − Dm ωm − Kt PL)
+//!
+//! The first line is the motor torque balance with the link torque T = M θ̈ + c + g, θ̈ = ng θ̈m,
+//! substituted: it needs no derivative of M and makes θ̈m an algebraic function of the state.
+
+use nalgebra::Vector3;
+
+use super::actuator::{flow_gain, spool_displacement};
+use super::arm::{evaluate, gravity, ArmDynamics};
+use super::linalg::solve_spd3;
+use super::params::PlantParams;
+use super::state::PlantState;
+
+/// θ̈m together with the arm terms it was computed from (shared by the public functions).
+fn acceleration_and_arm(p: &PlantParams, x: &PlantState) -> (Vector3<f64>, ArmDynamics) {
+    let a = &p.actuator;
+    let ng = a.ng;
+    let arm = evaluate(&p.arm, p.payload, &(x.theta_m * ng), &(x.omega_m * ng));
+    // Reflected inertia: the motor sees the link inertia divided by the gear ratio squared.
+    let lhs = arm.m * (ng * ng) + nalgebra::Matrix3::identity() * a.jm;
+    let cube = x.theta_m.map(|t| t * t * t);
+    let rhs = x.p_l * a.dm
+        - x.omega_m * a.bm
+        - x.theta_m * a.g_spring
+        - cube * a.gn
+        - (arm.c + arm.g) * ng;
+    (solve_spd3(&lhs, &rhs), arm)
+}
+
+/// θ̈m: motor accelerations. No dependence on u: the valve changes ṖL, not θ̈m.
+pub fn motor_acceleration(p: &PlantParams, x: &PlantState) -> Vector3<f64> {
+    acceleration_and_arm(p, x).0
+}
+
+/// T = M θ̈ + c + g with θ̈ = ng θ̈m: the link-side joint torques the actuators deliver, N m.
+pub fn link_torque(p: &PlantParams, x: &PlantState) -> Vector3<f64> {
+    let (alpha_m, arm) = acceleration_and_arm(p, x);
+    arm.m * (alpha_m * p.actuator.ng) + arm.c + arm.g
+}
+
+/// ṖL = (4βe/Vt)(Kq xv − Dm ωm − Kt PL) for the command `u` (V).
+pub fn pressure_rate(p: &PlantParams, x: &PlantState, u: &Vector3<f64>) -> Vector3<f64> {
+    let a = &p.actuator;
+    let h = a.four_beta_over_vt();
+    Vector3::from_fn(|i, _| {
+        let xv = spool_displacement(a, u[i]);
+        let ql = flow_gain(a, xv, x.p_l[i]) * xv;
+        h * (ql - a.dm * x.omega_m[i] - a.kt * x.p_l[i])
+    })
+}
+
+/// Time derivative of the state: (θ̇m, θ̈m, ṖL) in a [`PlantState`].
+///
+/// If the inertia solve fails the θ̈m entries are NaN; callers detect that with `is_finite`.
+pub fn derivatives(p: &PlantParams, x: &PlantState, u: &Vector3<f64>) -> PlantState {
+    PlantState {
+        theta_m: x.omega_m,
+        omega_m: motor_acceleration(p, x),
+        p_l: pressure_rate(p, x, u),
+    }
+}
+
+/// §4 initial state: at rest at link angles θ0 with PL holding the arm,
+/// PL = (G θm + Gn θm³ + ng g(θ0)) / Dm.
+///
+/// With u = 0 (closed valve) this is an equilibrium apart from the leakage Kt PL.
+pub fn equilibrium(p: &PlantParams, theta0: &Vector3<f64>) -> PlantState {
+    let a = &p.actuator;
+    let theta_m = theta0 / a.ng;
+    let g = gravity(&p.arm, p.payload, theta0);
+    let p_l = Vector3::from_fn(|i, _| {
+        let t = theta_m[i];
+        (a.g_spring * t + a.gn * t * t * t + a.ng * g[i]) / a.dm
+    });
+    PlantState {
+        theta_m,
+        omega_m: Vector3::zeros(),
+        p_l,
+    }
+}

@@ -1,0 +1,55 @@
+//! Classical fourth-order Runge–Kutta for autonomous systems x' = f(x).
+//!
+//! The plant's input is held constant over a communication step (zero-order hold), so the
+//! right-hand side is autonomous within a step and no time argument is needed.
+
+use nalgebra::SVector;
+
+/// One classical RK4 step of length `dt`.
+pub fn rk4_step<const N: usize>(
+    mut f: impl FnMut(&SVector<f64, N>) -> SVector<f64, N>,
+    x: &SVector<f64, N>,
+    dt: f64,
+) -> SVector<f64, N> {
+    let k1 = f(x);
+    let k2 = f(&(x + k1 * (0.5 * dt)));
+    let k3 = f(&(x + k2 * (0.5 * dt)));
+    let k4 = f(&(x + k3 * dt));
+    x + (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0)
+}
+
+/// Number of equal sub-steps for an interval `h` with sub-steps no longer than `max_step`:
+/// n = ceil(h / max_step), at least 1.
+///
+/// A ratio such as 3e-4 / 1e-4 can come out as 3.0000000000000004 from rounding; a plain ceil
+/// would then take 4 steps. Ratios within a relative 1e-9 above an integer round down to it
+/// (the sub-step is then longer than `max_step` by at most that fraction, which is harmless).
+pub fn substep_count(h: f64, max_step: f64) -> usize {
+    let r = h / max_step;
+    if !(r > 1.0) {
+        // Also catches NaN and h ≤ 0: one step (of length h) is the only sensible answer.
+        return 1;
+    }
+    let n = (r * (1.0 - 1e-9)).ceil();
+    // `as` saturates for huge ratios; callers bound h / max_step beforehand.
+    (n as usize).max(1)
+}
+
+/// Integrate over exactly `h` with n = [`substep_count`] equal RK4 sub-steps of h / n.
+///
+/// Equal sub-steps (rather than max_step-sized ones plus a remainder) land on t + h with no
+/// sliver step. Returns the final state and n.
+pub fn integrate<const N: usize>(
+    mut f: impl FnMut(&SVector<f64, N>) -> SVector<f64, N>,
+    x: &SVector<f64, N>,
+    h: f64,
+    max_step: f64,
+) -> (SVector<f64, N>, usize) {
+    let n = substep_count(h, max_step);
+    let dt = h / n as f64;
+    let mut y = *x;
+    for _ in 0..n {
+        y = rk4_step(&mut f, &y, dt);
+    }
+    (y, n)
+}

@@ -1,0 +1,28 @@
+//! The integrated link + electrohydraulic actuator model of MODEL.md §1–5. Plain Rust: no FFI.
+//!
+//! - [`params`]: §5 parameters and the Table 1 limits.
+//! - [`arm`]: §2 rigid-link dynamics M, c, g (and Ĝ, ∂g/∂θ, the Christoffel C).
+//! - [`actuator`]: §3 valve, flow gain and the third-order per-joint form.
+//! - [`state`], [`dynamics`]: §4 the 9-state integrated plant.
+//! - [`integrator`]: classical RK4 with equal sub-steps.
+
+pub mod actuator;
+pub mod arm;
+pub mod dynamics;
+pub mod integrator;
+pub mod linalg;
+pub mod params;
+pub mod state;
+
+mod plant;
+
+pub use actuator::{flow_gain, pressure_saturated, spool_displacement, third_order, ThirdOrder};
+pub use arm::{
+    christoffel, coriolis, evaluate, gravity, gravity_hat, gravity_jacobian, mass_matrix,
+    ArmDynamics,
+};
+pub use dynamics::{derivatives, equilibrium, link_torque, motor_acceleration, pressure_rate};
+pub use integrator::{integrate, rk4_step, substep_count};
+pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};
+pub use plant::{Plant, PlantError, StepReport};
+pub use state::PlantState;

@@ -1,0 +1,151 @@
+//! [`Plant`]: the state, the held input and one co-simulation step.
+
+use core::fmt;
+
+use nalgebra::Vector3;
+
+use super::actuator::{pressure_saturated, spool_displacement};
+use super::dynamics::{derivatives, equilibrium, link_torque, motor_acceleration};
+use super::integrator::{integrate, substep_count};
+use super::params::{JointLimits, PlantParams};
+use super::state::PlantState;
+
+/// More sub-steps than this in one call is treated as a caller error rather than a long hang
+/// (1e9 RK4 steps would take minutes; a 1e-4 s step at a 1e-4 s max_step needs one).
+const MAX_SUBSTEPS: f64 = 1e9;
+
+/// What one [`Plant::step`] observed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StepReport {
+    /// Per joint, at the end of the step: the valve's square-root clamp is active
+    /// (Ps − sgn(xv) PL ≤ 0, the load pressure has reached the supply on the open side).
+    pub pressure_saturated: [bool; 3],
+    /// Number of RK4 sub-steps taken.
+    pub substeps: usize,
+}
+
+/// Why a step was refused or failed. The plant's state is unchanged in every case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PlantError {
+    /// h is negative or non-finite, max_step is not positive and finite, or h / max_step is
+    /// absurdly large.
+    InvalidStep {
+        /// The requested communication step.
+        h: f64,
+        /// The requested maximum sub-step.
+        max_step: f64,
+    },
+    /// The integration produced a non-finite state (NaN input, a failed solve, a blow-up).
+    NonFinite,
+}
+
+impl fmt::Display for PlantError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlantError::InvalidStep { h, max_step } => {
+                write!(f, "invalid plant step: h = {h}, max_step = {max_step}")
+            }
+            PlantError::NonFinite => write!(f, "plant state became non-finite"),
+        }
+    }
+}
+
+impl std::error::Error for PlantError {}
+
+/// The integrated plant with its input held between steps (zero-order hold).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Plant {
+    /// Physical parameters.
+    pub params: PlantParams,
+    /// Current state.
+    pub state: PlantState,
+    /// Valve commands u, V, held over each step.
+    pub u: Vector3<f64>,
+}
+
+impl Plant {
+    /// A plant in the given state with zero command.
+    pub fn new(params: PlantParams, state: PlantState) -> Self {
+        Self {
+            params,
+            state,
+            u: Vector3::zeros(),
+        }
+    }
+
+    /// A plant at rest at link angles θ0 (§4 initial state), zero command.
+    pub fn at_rest(params: PlantParams, theta0: &Vector3<f64>) -> Self {
+        Self::new(params, equilibrium(&params, theta0))
+    }
+
+    /// Advance by `h` seconds with `self.u` held, in equal RK4 sub-steps no longer than
+    /// `max_step` (up to a relative 1e-9). h = 0 is a no-op that still reports.
+    ///
+    /// On error the state is left as it was, so a caller can retry or stop cleanly.
+    pub fn step(&mut self, h: f64, max_step: f64) -> Result<StepReport, PlantError> {
+        let valid = h.is_finite()
+            && h >= 0.0
+            && max_step.is_finite()
+            && max_step > 0.0
+            && h / max_step <= MAX_SUBSTEPS;
+        if !valid {
+            return Err(PlantError::InvalidStep { h, max_step });
+        }
+        let next = if h == 0.0 {
+            self.state
+        } else {
+            let p = self.params;
+            let u = self.u;
+            let f = |v: &nalgebra::SVector<f64, 9>| {
+                derivatives(&p, &PlantState::from_vector(v), &u).to_vector()
+            };
+            let (v, _) = integrate(f, &self.state.to_vector(), h, max_step);
+            PlantState::from_vector(&v)
+        };
+        if !next.is_finite() {
+            return Err(PlantError::NonFinite);
+        }
+        self.state = next;
+        Ok(StepReport {
+            pressure_saturated: self.pressure_saturated(),
+            substeps: if h == 0.0 {
+                0
+            } else {
+                substep_count(h, max_step)
+            },
+        })
+    }
+
+    /// Per joint: the valve's square-root clamp is active at the current state and command.
+    pub fn pressure_saturated(&self) -> [bool; 3] {
+        let a = &self.params.actuator;
+        core::array::from_fn(|i| {
+            pressure_saturated(a, spool_displacement(a, self.u[i]), self.state.p_l[i])
+        })
+    }
+
+    /// θ̈m: motor accelerations (an algebraic function of the state).
+    pub fn alpha_m(&self) -> Vector3<f64> {
+        motor_acceleration(&self.params, &self.state)
+    }
+
+    /// θ = ng θm: link angles, rad.
+    pub fn theta(&self) -> Vector3<f64> {
+        self.state.link_angles(self.params.actuator.ng)
+    }
+
+    /// θ̇ = ng ωm: link speeds, rad/s.
+    pub fn omega(&self) -> Vector3<f64> {
+        self.state.link_velocities(self.params.actuator.ng)
+    }
+
+    /// τ = T = M θ̈ + c + g: link-side joint torques, N m.
+    pub fn tau(&self) -> Vector3<f64> {
+        link_torque(&self.params, &self.state)
+    }
+
+    /// Per joint: link angle or speed outside `limits` (Table 1 by default).
+    pub fn excursion(&self, limits: &JointLimits) -> [bool; 3] {
+        limits.excursion(&self.theta(), &self.omega())
+    }
+}
