@@ -5,6 +5,7 @@
 //! - [`plant`]: the integrated link + electrohydraulic actuator model (MODEL.md §1–5), plain Rust.
 //! - [`fmus`]: each FMU's model struct on top of the layer.
 
+pub mod control;
 pub mod fmi;
 pub mod fmus;
 pub mod plant;

@@ -1,0 +1,154 @@
+//! Proportional-Integral Sliding Mode Control, MODEL.md §7.2 (paper eqs. 15–25).
+
+use super::nominal::{characteristic, idx, JerkModel, State9};
+use nalgebra::{Matrix3, SMatrix, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// The switching function applied to the sliding variable σ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Switching {
+    /// S_i = sgn(σ_i): the classical discontinuous law (chatters).
+    Sign,
+    /// S_i = σ_i / (|σ_i| + δ0_i + δ1_i |θm_i − θmd_i|): the continuous law (25).
+    Continuous,
+}
+
+/// How the command is kept within ±u_max.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Limit {
+    /// Scale the switching term by the largest s ∈ [0, 1] that keeps every joint inside.
+    DirectionPreserving,
+    /// Clip each component alone (what the valve does by itself); mixes the joints' signs.
+    PerComponent,
+}
+
+/// Everything fixed at design time from the nominal point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PismcDesign {
+    pub nominal: JerkModel,
+    pub b3_inv: Matrix3<f64>,
+    /// K (3×9): eig(Ā + B̄K) = the requested poles, per joint.
+    pub k: SMatrix<f64, 3, 9>,
+    /// Diagonal of C's θ̈m columns: c_i = 1/b̂_i, so σ is in volts.
+    pub c: Vector3<f64>,
+    /// C B̄ and its inverse.
+    pub cb: Matrix3<f64>,
+    pub cb_inv: Matrix3<f64>,
+    /// C Ā + C B̄ K (3×9): the integral term's rate.
+    pub integral_rate: SMatrix<f64, 3, 9>,
+}
+
+impl PismcDesign {
+    /// `b_hat[i]` = b̂_i = 4βe Dm Kq Kv / (Vt (Jm + ng² M_ii)) at the nominal point.
+    pub fn new(nominal: JerkModel, poles: &[f64; 3], b_hat: &Vector3<f64>) -> Option<Self> {
+        let b3_inv = nominal.b3.try_inverse()?;
+        let [c0, c1, c2] = characteristic(poles);
+        let mut a_des = SMatrix::<f64, 3, 9>::zeros();
+        for i in 0..3 {
+            a_des[(i, idx(i, 0))] = -c0;
+            a_des[(i, idx(i, 1))] = -c1;
+            a_des[(i, idx(i, 2))] = -c2;
+        }
+        let k = b3_inv * (a_des - nominal.a3);
+        let c = b_hat.map(|b| 1.0 / b);
+        let cb = Matrix3::from_diagonal(&c) * nominal.b3;
+        let cb_inv = cb.try_inverse()?;
+        // C only reads the θ̈m entries, whose rows in Ā + B̄K are A₃ + B₃K = A_des.
+        let integral_rate = Matrix3::from_diagonal(&c) * (nominal.a3 + nominal.b3 * k);
+        Some(PismcDesign {
+            nominal,
+            b3_inv,
+            k,
+            c,
+            cb,
+            cb_inv,
+            integral_rate,
+        })
+    }
+
+    /// C Z for the 3×9 C of this design.
+    pub fn c_times(&self, z: &State9) -> Vector3<f64> {
+        Vector3::from_fn(|i, _| self.c[i] * z[idx(i, 2)])
+    }
+
+    /// Ω = B₃⁻¹ (θ⃛md − A₃ X_d): the feedforward with Ẋ_d = Ā X_d + B̄ Ω (assumption c).
+    pub fn feedforward(&self, x_d: &State9, jerk_m: &Vector3<f64>) -> Vector3<f64> {
+        self.b3_inv * (jerk_m - self.nominal.a3 * x_d)
+    }
+}
+
+/// Tuning that may change without redesign.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PismcTuning {
+    /// γ1, γ2, γ3 of ρ = γ1‖Z‖ + γ2‖X_d‖ + γ3‖Ω‖.
+    pub gamma: [f64; 3],
+    /// δ0_i, V; δ1_i, V/rad.
+    pub delta0: [f64; 3],
+    pub delta1: [f64; 3],
+    pub switching: Switching,
+    pub limit: Limit,
+    pub u_max: f64,
+}
+
+/// One sample's results.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PismcOutput {
+    pub u: Vector3<f64>,
+    /// σ = C Z − ξ, V.
+    pub sigma: Vector3<f64>,
+}
+
+/// σ-law sample: returns u and σ and advances the integral state ξ by one period h.
+pub fn pismc_sample(
+    design: &PismcDesign,
+    tuning: &PismcTuning,
+    xi: &mut Vector3<f64>,
+    x: &State9,
+    x_d: &State9,
+    jerk_m: &Vector3<f64>,
+    h: f64,
+) -> PismcOutput {
+    let z = x - x_d;
+    let omega = design.feedforward(x_d, jerk_m);
+    let sigma = design.c_times(&z) - *xi;
+    let [g1, g2, g3] = tuning.gamma;
+    let rho = g1 * z.norm() + g2 * x_d.norm() + g3 * omega.norm();
+    let s = Vector3::from_fn(|i, _| match tuning.switching {
+        Switching::Sign => {
+            if sigma[i] >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            }
+        }
+        Switching::Continuous => {
+            let position_error = z[idx(i, 0)].abs();
+            sigma[i] / (sigma[i].abs() + tuning.delta0[i] + tuning.delta1[i] * position_error)
+        }
+    });
+    let u_sw = -(design.cb_inv * s) * rho;
+    let scale = match tuning.limit {
+        Limit::DirectionPreserving => switching_scale(&omega, &u_sw, tuning.u_max),
+        Limit::PerComponent => 1.0,
+    };
+    let u = (omega + u_sw * scale).map(|v| v.clamp(-tuning.u_max, tuning.u_max));
+    *xi += design.integral_rate * z * h;
+    PismcOutput { u, sigma }
+}
+
+/// The largest s ∈ [0, 1] with |Ω_i + s u_sw,i| ≤ u_max for every i (0 if Ω alone is outside).
+pub fn switching_scale(omega: &Vector3<f64>, u_sw: &Vector3<f64>, u_max: f64) -> f64 {
+    let mut s: f64 = 1.0;
+    for i in 0..3 {
+        let (o, w) = (omega[i], u_sw[i]);
+        if o.abs() > u_max {
+            return 0.0;
+        }
+        if w > 0.0 {
+            s = s.min((u_max - o) / w);
+        } else if w < 0.0 {
+            s = s.min((u_max + o) / -w);
+        }
+    }
+    s.max(0.0)
+}
