@@ -6,8 +6,9 @@ use super::pismc::PismcDesign;
 use super::trajectory::SepticMove;
 use crate::plant::PlantParams;
 use nalgebra::{DMatrix, Matrix3};
+use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Certificate {
     /// α = max ‖B̄⁺ (A − Ā)‖₂ over the sampled operating points.
     pub alpha: f64,

@@ -4,9 +4,10 @@
 use super::nominal::{characteristic, flow_gain_at};
 use crate::plant::{mass_matrix, third_order, PlantParams};
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 /// Per-joint gains and the single-joint model they were placed on.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct IjcDesign {
     /// a_i: third row of A_i with J_eff,i.
     pub a: [[f64; 3]; 3],

@@ -8,12 +8,13 @@ use crate::plant::{
     flow_gain, gravity_hat, gravity_jacobian, mass_matrix, third_order, PlantParams,
 };
 use nalgebra::{Matrix3, SMatrix, Vector3};
+use serde::{Deserialize, Serialize};
 
 /// 9-entry paper state X = [X_1, X_2, X_3].
 pub type State9 = nalgebra::SVector<f64, 9>;
 
 /// The θ⃛m rows of the model at one operating point: θ⃛m = A₃ X + B₃ u.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JerkModel {
     /// A₃ (3×9).
     pub a3: SMatrix<f64, 3, 9>,

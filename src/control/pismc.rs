@@ -23,7 +23,7 @@ pub enum Limit {
 }
 
 /// Everything fixed at design time from the nominal point.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PismcDesign {
     pub nominal: JerkModel,
     pub b3_inv: Matrix3<f64>,

@@ -22,6 +22,10 @@ use vars::{Boolean, Real};
 const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::THETA0_LEN == 3);
 const _: () = assert!(vars::LIMITEXCURSION_LEN == 3 && vars::PRESSURESATURATED_LEN == 3);
 
+fn name_of(vr: u32) -> &'static str {
+    super::real_name(vars::VARIABLES, vr)
+}
+
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct HydraulicManipulator {
     params: PlantParams,
@@ -110,8 +114,7 @@ impl FmuModel for HydraulicManipulator {
     }
 
     fn get_real(&self, vr: u32) -> f64 {
-        let a = &self.params.arm;
-        let act = &self.params.actuator;
+        let ng = self.params.actuator.ng;
         let x = &self.state;
         let Some(var) = Real::from_value_reference(vr) else {
             return f64::NAN;
@@ -121,85 +124,31 @@ impl FmuModel for HydraulicManipulator {
             Real::ThetaM(i) => x.theta_m[i],
             Real::OmegaM(i) => x.omega_m[i],
             Real::AlphaM(i) => self.alpha_m[i],
-            Real::Theta(i) => act.ng * x.theta_m[i],
-            Real::Omega(i) => act.ng * x.omega_m[i],
+            Real::Theta(i) => ng * x.theta_m[i],
+            Real::Omega(i) => ng * x.omega_m[i],
             Real::PL(i) => x.p_l[i],
             Real::Tau(i) => self.tau[i],
-            Real::Payload => self.params.payload,
             Real::Theta0(i) => self.theta0[i],
-            Real::M2 => a.m2,
-            Real::M3 => a.m3,
-            Real::L2 => a.l2,
-            Real::L3 => a.l3,
-            Real::Lc2 => a.lc2,
-            Real::Lc3 => a.lc3,
-            Real::I1 => a.i1,
-            Real::Ia2 => a.ia2,
-            Real::In2 => a.in2,
-            Real::Ij2 => a.ij2,
-            Real::Ia3 => a.ia3,
-            Real::In3 => a.in3,
-            Real::Ij3 => a.ij3,
-            Real::G0 => a.g0,
-            Real::BetaE => act.beta_e,
-            Real::Vt => act.vt,
-            Real::Kt => act.kt,
-            Real::Dm => act.dm,
-            Real::Jm => act.jm,
-            Real::Bm => act.bm,
-            Real::G => act.g_spring,
-            Real::Gn => act.gn,
-            Real::Ng => act.ng,
-            Real::Cd => act.cd,
-            Real::W => act.w,
-            Real::Rho => act.rho,
-            Real::Ps => act.ps,
-            Real::Kv => act.kv,
-            Real::UMax => act.u_max,
             Real::IntegratorMaxStep => self.max_step,
+            Real::Payload | PHYSICAL_PARAMETERS!() => {
+                self.params.get(name_of(vr)).unwrap_or(f64::NAN)
+            }
         }
     }
 
     fn set_real(&mut self, vr: u32, value: f64) {
-        let a = &mut self.params.arm;
-        let act = &mut self.params.actuator;
         let Some(var) = Real::from_value_reference(vr) else {
             return;
         };
-        let slot = match var {
-            Real::U(i) => &mut self.u[i],
-            Real::Payload => &mut self.params.payload,
-            Real::Theta0(i) => &mut self.theta0[i],
-            Real::M2 => &mut a.m2,
-            Real::M3 => &mut a.m3,
-            Real::L2 => &mut a.l2,
-            Real::L3 => &mut a.l3,
-            Real::Lc2 => &mut a.lc2,
-            Real::Lc3 => &mut a.lc3,
-            Real::I1 => &mut a.i1,
-            Real::Ia2 => &mut a.ia2,
-            Real::In2 => &mut a.in2,
-            Real::Ij2 => &mut a.ij2,
-            Real::Ia3 => &mut a.ia3,
-            Real::In3 => &mut a.in3,
-            Real::Ij3 => &mut a.ij3,
-            Real::G0 => &mut a.g0,
-            Real::BetaE => &mut act.beta_e,
-            Real::Vt => &mut act.vt,
-            Real::Kt => &mut act.kt,
-            Real::Dm => &mut act.dm,
-            Real::Jm => &mut act.jm,
-            Real::Bm => &mut act.bm,
-            Real::G => &mut act.g_spring,
-            Real::Gn => &mut act.gn,
-            Real::Ng => &mut act.ng,
-            Real::Cd => &mut act.cd,
-            Real::W => &mut act.w,
-            Real::Rho => &mut act.rho,
-            Real::Ps => &mut act.ps,
-            Real::Kv => &mut act.kv,
-            Real::UMax => &mut act.u_max,
-            Real::IntegratorMaxStep => &mut self.max_step,
+        match var {
+            Real::U(i) => self.u[i] = value,
+            Real::Theta0(i) => self.theta0[i] = value,
+            Real::IntegratorMaxStep => self.max_step = value,
+            Real::Payload | PHYSICAL_PARAMETERS!() => {
+                if let Some(slot) = self.params.slot_mut(name_of(vr)) {
+                    *slot = value;
+                }
+            }
             // Outputs are never settable; the layer refuses them before we get here.
             Real::ThetaM(_)
             | Real::OmegaM(_)
@@ -207,9 +156,8 @@ impl FmuModel for HydraulicManipulator {
             | Real::Theta(_)
             | Real::Omega(_)
             | Real::PL(_)
-            | Real::Tau(_) => return,
-        };
-        *slot = value;
+            | Real::Tau(_) => {}
+        }
     }
 
     fn get_boolean(&self, vr: u32) -> bool {
@@ -221,30 +169,9 @@ impl FmuModel for HydraulicManipulator {
     }
 
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
-        let strictly_positive = matches!(
-            Real::from_value_reference(vr),
-            Some(
-                Real::BetaE
-                    | Real::Vt
-                    | Real::Dm
-                    | Real::Jm
-                    | Real::Ng
-                    | Real::Cd
-                    | Real::W
-                    | Real::Rho
-                    | Real::Ps
-                    | Real::Kv
-                    | Real::UMax
-                    | Real::IntegratorMaxStep
-            )
-        );
-        if strictly_positive && value <= 0.0 {
-            let name = crate::fmi::variables::find(
-                Self::VARIABLES,
-                crate::fmi::variables::ValueType::Real,
-                vr,
-            )
-            .map_or("?", |v| v.name);
+        let name = name_of(vr);
+        let positive = PlantParams::must_be_positive(name) || name == "integrator.max_step";
+        if positive && value <= 0.0 {
             return Err(format!("{name} = {value} must be > 0"));
         }
         Ok(())

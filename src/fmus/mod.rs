@@ -1,6 +1,50 @@
 //! The FMUs: each a model struct implementing [`crate::fmi::FmuModel`], with its variable table
 //! generated from `modelDescription/<Model>.xml`.
 
+/// The §5 parameters as variants of an FMU's generated `Real` enum (resolved where it is
+/// used), dispatched by name through [`crate::plant::PlantParams::slot_mut`].
+macro_rules! PHYSICAL_PARAMETERS {
+    () => {
+        Real::M2
+            | Real::M3
+            | Real::L2
+            | Real::L3
+            | Real::Lc2
+            | Real::Lc3
+            | Real::I1
+            | Real::Ia2
+            | Real::In2
+            | Real::Ij2
+            | Real::Ia3
+            | Real::In3
+            | Real::Ij3
+            | Real::G0
+            | Real::BetaE
+            | Real::Vt
+            | Real::Kt
+            | Real::Dm
+            | Real::Jm
+            | Real::Bm
+            | Real::G
+            | Real::Gn
+            | Real::Ng
+            | Real::Cd
+            | Real::W
+            | Real::Rho
+            | Real::Ps
+            | Real::Kv
+            | Real::UMax
+    };
+}
+
+/// The XML name of a Real value reference in a generated table.
+fn real_name(table: &'static [crate::fmi::variables::Variable], vr: u32) -> &'static str {
+    crate::fmi::variables::find(table, crate::fmi::variables::ValueType::Real, vr)
+        .map_or("", |v| v.name)
+}
+
 pub mod hydraulic_manipulator;
+pub mod pismc_controller;
 
 pub use hydraulic_manipulator::HydraulicManipulator;
+pub use pismc_controller::PismcController;

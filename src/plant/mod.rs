@@ -11,6 +11,7 @@ pub mod arm;
 pub mod dynamics;
 pub mod integrator;
 pub mod linalg;
+pub mod param_names;
 pub mod params;
 pub mod state;
 

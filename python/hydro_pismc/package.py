@@ -1,0 +1,281 @@
+"""Build and package every FMU of the workspace.
+
+    python -m hydro_pismc.package [--profile release|debug] [--out dist] [--only ID ...]
+
+For each ``modelDescription/<modelIdentifier>.xml`` whose crate ``fmus/<snake_case id>/`` exists
+(an XML without its crate yet is skipped, with a note), this
+
+1. runs ``cargo build [--release] -p <crate>`` and takes the cdylib cargo reports;
+2. checks the binary carries the XML's GUID (a stale binary fails here, not in a user's tool);
+3. stages ``modelDescription.xml`` and ``binaries/linux64/<modelIdentifier>.so`` (no ``lib``
+   prefix), runs the model's reference run on the staged FMU through fmpy and writes
+   ``documentation/reference_run.png`` and ``documentation/index.html`` (the hand-written part
+   comes from ``python/hydro_pismc/docs/<modelIdentifier>.html``, the variable table from the XML);
+4. zips it to ``<out>/<modelIdentifier>.fmu`` deterministically (sorted entries, fixed
+   timestamps and permissions), and validates the result with fmpy.
+
+Any failure stops the run with a non-zero exit status and says what failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import html
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import tomllib
+import zipfile
+from pathlib import Path
+
+from . import model_description as mdx
+from . import tables
+from .reference import REFERENCE_RUNS
+
+REPO = Path(__file__).resolve().parents[2]
+DOCS = Path(__file__).resolve().parent / "docs"
+FMI_PLATFORM = "linux64"
+# 1980-01-01 00:00:00, the earliest time a zip entry can carry.
+ZIP_TIME = (1980, 1, 1, 0, 0, 0)
+
+
+class PackagingError(RuntimeError):
+    pass
+
+
+def log(msg: str) -> None:
+    print(f"[package] {msg}", flush=True)
+
+
+def check_platform() -> None:
+    if not (sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64")):
+        raise PackagingError(
+            f"only {FMI_PLATFORM} (Linux x86_64) binaries are built; this is {sys.platform}/{platform.machine()}"
+        )
+
+
+def crate_for(md: mdx.ModelDescription, repo: Path = REPO) -> tuple[str, Path] | None:
+    """(cargo package name, crate dir), or None if fmus/<snake_case id>/Cargo.toml does not exist."""
+    crate_dir = repo / "fmus" / mdx.crate_dir_name(md.model_identifier)
+    manifest = crate_dir / "Cargo.toml"
+    if not manifest.is_file():
+        return None
+    with manifest.open("rb") as f:
+        meta = tomllib.load(f)
+    try:
+        name = meta["package"]["name"]
+    except KeyError:
+        raise PackagingError(f"{manifest}: no [package] name") from None
+    return name, crate_dir
+
+
+def cargo_build(package: str, crate_dir: Path, profile: str, repo: Path = REPO) -> Path:
+    """Build one cdylib and return the shared library cargo produced."""
+    cmd = ["cargo", "build", "-p", package, "--message-format=json-render-diagnostics"]
+    if profile == "release":
+        cmd.insert(2, "--release")
+    log(" ".join(cmd[:-1]))
+    proc = subprocess.run(cmd, cwd=repo, stdout=subprocess.PIPE, text=True)
+    if proc.returncode != 0:
+        raise PackagingError(f"{' '.join(cmd)} failed with exit status {proc.returncode}")
+    libs = []
+    for line in proc.stdout.splitlines():
+        try:
+            msg = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if msg.get("reason") != "compiler-artifact":
+            continue
+        target = msg.get("target", {})
+        same_crate = Path(msg.get("manifest_path", "")).resolve() == (crate_dir / "Cargo.toml").resolve()
+        if same_crate and "cdylib" in target.get("kind", []):
+            libs += [Path(f) for f in msg.get("filenames", []) if f.endswith(".so")]
+    if len(libs) != 1 or not libs[0].is_file():
+        raise PackagingError(f"cargo built no single cdylib (.so) for {package}: {libs}")
+    return libs[0]
+
+
+def check_binary(lib: Path, md: mdx.ModelDescription) -> None:
+    data = lib.read_bytes()
+    if md.guid.encode() not in data:
+        raise PackagingError(
+            f"{lib} does not contain the GUID {md.guid} of {md.path}: binary and XML are from different builds"
+        )
+    missing = [f for f in REQUIRED_FUNCTIONS if f.encode() + b"\0" not in data]
+    if missing:
+        raise PackagingError(f"{lib} does not export {', '.join(missing)}")
+
+
+# Every FMI 2.0 common and co-simulation function (fmpy binds all of them by name).
+REQUIRED_FUNCTIONS = [
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
+    "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
+    "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
+    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+]
+
+
+STYLE = """
+body { font-family: sans-serif; max-width: 70em; margin: 2em auto; padding: 0 1em; line-height: 1.4; }
+pre { background: #f6f6f6; padding: 0.8em; overflow-x: auto; }
+table { border-collapse: collapse; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.2em 0.5em; text-align: left; vertical-align: top; }
+th { background: #eee; }
+tr.input td:first-child { border-left: 4px solid #2a7; }
+tr.output td:first-child { border-left: 4px solid #27a; }
+tr.parameter td:first-child { border-left: 4px solid #a72; }
+img { max-width: 100%; }
+""".strip()
+
+
+def index_html(md: mdx.ModelDescription, fragment: str, summary: dict) -> str:
+    e = html.escape
+    cs = md.co_simulation
+    de = md.default_experiment
+    flags = "".join(
+        f"<tr><td><code>{e(k)}</code></td><td>{e(v)}</td></tr>" for k, v in sorted(cs.items())
+    )
+    cats = "".join(f"<tr><td><code>{e(n)}</code></td><td>{e(d)}</td></tr>" for n, d in md.log_categories)
+    counts = {c: len(md.of_causality(c)) for c in ("input", "output", "parameter")}
+    return f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>{e(md.model_name)}: FMI 2.0 Co-Simulation FMU</title>
+<style>
+{STYLE}
+</style>
+</head>
+<body>
+<h1>{e(md.model_name)}</h1>
+<p>{e(md.description)}</p>
+<p>FMI {e(md.fmi_version)} Co-Simulation, model identifier <code>{e(md.model_identifier)}</code>,
+version {e(md.version or "")}, GUID <code>{e(md.guid)}</code>. Default experiment: start
+{e(de.get("startTime", "0"))} s, stop {e(de.get("stopTime", "-"))} s, step {e(de.get("stepSize", "-"))} s.
+{counts["input"]} inputs, {counts["output"]} outputs, {counts["parameter"]} parameters.</p>
+
+{fragment.strip()}
+
+<h2 id="reference-run">Reference run</h2>
+<p>{e(summary["caption"])}. Produced by this very binary through fmpy when the FMU was packaged.</p>
+<p><img src="reference_run.png" alt="reference run: link angles, load pressures and inputs over time"></p>
+
+<h2 id="variables">Variables</h2>
+<p>Generated from <code>modelDescription.xml</code>. SI units; <em>displayUnit</em> is the unit a tool
+should show. Setting a value outside <em>min / max</em>, a non-finite value, or a value a parameter's
+description excludes (e.g. "&gt; 0") is refused with fmi2Error and leaves the stored value unchanged.</p>
+{tables.html_table(md)}
+
+<h2 id="capabilities">Co-simulation capabilities</h2>
+<table>{flags}</table>
+
+<h2 id="logging">Log categories</h2>
+<p>Switched with <code>fmi2SetDebugLogging</code>; errors are always reported.</p>
+<table>{cats}</table>
+</body>
+</html>
+"""
+
+
+def write_zip(stage: Path, target: Path) -> None:
+    """Deterministic archive: sorted entries, fixed time and permissions, fixed compression."""
+    files = sorted(p for p in stage.rglob("*") if p.is_file())
+    tmp = target.with_name(target.name + ".tmp")
+    with zipfile.ZipFile(tmp, "w") as zf:
+        for p in files:
+            arc = p.relative_to(stage).as_posix()
+            info = zipfile.ZipInfo(arc, date_time=ZIP_TIME)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            info.create_system = 3  # Unix, so the permission bits below are meaningful
+            mode = 0o755 if arc.startswith("binaries/") else 0o644
+            info.external_attr = (0o100000 | mode) << 16
+            zf.writestr(info, p.read_bytes(), compresslevel=9)
+    os.replace(tmp, target)
+
+
+def package_one(md: mdx.ModelDescription, profile: str, out: Path, repo: Path = REPO) -> Path | None:
+    ident = md.model_identifier
+    crate = crate_for(md, repo)
+    if crate is None:
+        log(f"{ident}: skipped (no crate fmus/{mdx.crate_dir_name(ident)}/Cargo.toml yet)")
+        return None
+    package, crate_dir = crate
+    fragment_path = DOCS / f"{ident}.html"
+    if not fragment_path.is_file():
+        raise PackagingError(f"{ident}: write its documentation fragment {fragment_path}")
+    if ident not in REFERENCE_RUNS:
+        raise PackagingError(f"{ident}: register its reference run in hydro_pismc.reference.REFERENCE_RUNS")
+    lib = cargo_build(package, crate_dir, profile, repo)
+    check_binary(lib, md)
+    out.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"package_{ident}_") as tmp:
+        stage = Path(tmp) / ident
+        (stage / "binaries" / FMI_PLATFORM).mkdir(parents=True)
+        (stage / "documentation").mkdir()
+        shutil.copyfile(md.path, stage / "modelDescription.xml")
+        shutil.copyfile(lib, stage / "binaries" / FMI_PLATFORM / f"{ident}.so")
+        log(f"{ident}: reference run")
+        # Run on a copy, so nothing the run leaves behind can end up in the archive.
+        run_dir = Path(tmp) / "run"
+        shutil.copytree(stage, run_dir)
+        png = stage / "documentation" / "reference_run.png"
+        summary = REFERENCE_RUNS[ident](run_dir, png)
+        (stage / "documentation" / "index.html").write_text(
+            index_html(md, fragment_path.read_text(encoding="utf-8"), summary), encoding="utf-8"
+        )
+        target = out / f"{ident}.fmu"
+        write_zip(stage, target)
+    problems = validate(target)
+    if problems:
+        raise PackagingError(f"{target}: fmpy validation found {len(problems)} problems:\n" + "\n".join(problems))
+    digest = hashlib.sha256(target.read_bytes()).hexdigest()
+    log(f"{ident}: wrote {target} ({target.stat().st_size} bytes, sha256 {digest[:16]}…)")
+    return target
+
+
+def validate(fmu: Path) -> list[str]:
+    from fmpy.validation import validate_fmu
+
+    return list(validate_fmu(str(fmu)))
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--profile", choices=("release", "debug"), default="release")
+    p.add_argument("--out", type=Path, default=REPO / "dist")
+    p.add_argument("--only", nargs="*", metavar="MODEL_IDENTIFIER", help="package only these")
+    args = p.parse_args(argv)
+    try:
+        check_platform()
+        xmls = sorted((REPO / "modelDescription").glob("*.xml"))
+        if not xmls:
+            raise PackagingError(f"no model descriptions in {REPO / 'modelDescription'}")
+        built = []
+        for xml in xmls:
+            md = mdx.parse(xml)
+            if xml.stem != md.model_identifier:
+                raise PackagingError(f"{xml}: file name must be the modelIdentifier {md.model_identifier}.xml")
+            if args.only and md.model_identifier not in args.only:
+                continue
+            target = package_one(md, args.profile, args.out.resolve())
+            if target is not None:
+                built.append(target)
+        if not built:
+            raise PackagingError("nothing was packaged")
+    except PackagingError as e:
+        print(f"[package] ERROR: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,449 @@
+//! The PismcController FMU: PISMC (continuous or sign switching) and the IJC baseline of
+//! MODEL.md §6–7 behind the FMI layer.
+//!
+//! Sampled-data: `doStep(t_k, h)` samples the inputs at t_k, computes u_k and holds it (and σ, θd,
+//! e of that sample) over [t_k, t_k + h]. The design (K, C, the certificate, IJC gains) is made
+//! once at exitInitializationMode from the controller's own copy of the plant parameters.
+
+use crate::control::{
+    certify, desired_state, flow_gain_at, pismc_sample, Certificate, IjcDesign, JerkModel, Limit,
+    PismcDesign, PismcTuning, Reference, SepticMove, State9, Switching,
+};
+use crate::fmi::logging::Message;
+use crate::fmi::{FmuModel, Logger};
+use crate::plant::{mass_matrix, PlantParams};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// Generated from `modelDescription/PismcController.xml` by build.rs.
+pub mod vars {
+    include!(concat!(env!("OUT_DIR"), "/PismcController_variables.rs"));
+}
+use vars::{Boolean, Integer, Real};
+
+const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::GAMMA_LEN == 3);
+const _: () = assert!(vars::POLES_LEN == 3 && vars::JERKREF_LEN == 3 && vars::E_LEN == 3);
+
+/// The `ControlLaw` enumeration of the XML.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Law {
+    PismcContinuous = 1,
+    PismcSign = 2,
+    Ijc = 3,
+}
+
+impl Law {
+    fn from_i32(v: i32) -> Option<Law> {
+        match v {
+            1 => Some(Law::PismcContinuous),
+            2 => Some(Law::PismcSign),
+            3 => Some(Law::Ijc),
+            _ => None,
+        }
+    }
+}
+
+/// What exitInitializationMode computes.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Design {
+    pismc: PismcDesign,
+    ijc: IjcDesign,
+    certificate: Certificate,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PismcController {
+    /// The controller's model of the plant (payload unused: the nominal point has its own).
+    params: PlantParams,
+    law: Law,
+    clip_per_component: bool,
+    nominal_at_goal: bool,
+    external_reference: bool,
+    gamma_from_certificate: bool,
+    gamma: [f64; 3],
+    gamma_margin: f64,
+    delta0: [f64; 3],
+    delta1: [f64; 3],
+    poles: [f64; 3],
+    nominal_payload: f64,
+    nominal_pl_ratio: f64,
+    nominal_theta: [f64; 3],
+    trajectory: SepticMove,
+    ijc_payload: f64,
+    // Inputs: the plant's X, and the optional external reference.
+    theta_m: [f64; 3],
+    omega_m: [f64; 3],
+    alpha_m: [f64; 3],
+    reference_in: [[f64; 3]; 4],
+    // Internal state: the integral term ξ of σ = C Z − ξ.
+    xi: [f64; 3],
+    design: Option<Design>,
+    gamma_effective: [f64; 3],
+    gamma_certified: bool,
+    // Held outputs of the last sample.
+    u: [f64; 3],
+    sigma: [f64; 3],
+    theta_d: [f64; 3],
+    e: [f64; 3],
+}
+
+fn name_of(vr: u32) -> &'static str {
+    super::real_name(vars::VARIABLES, vr)
+}
+
+impl PismcController {
+    fn reference(&self, time: f64) -> Reference {
+        if self.external_reference {
+            let [t, w, a, j] = self.reference_in.map(Vector3::from);
+            Reference {
+                theta: t,
+                omega: w,
+                alpha: a,
+                jerk: j,
+            }
+        } else {
+            self.trajectory.at(time)
+        }
+    }
+
+    fn tuning(&self) -> PismcTuning {
+        PismcTuning {
+            gamma: self.gamma_effective,
+            delta0: self.delta0,
+            delta1: self.delta1,
+            switching: if self.law == Law::PismcSign {
+                Switching::Sign
+            } else {
+                Switching::Continuous
+            },
+            limit: if self.clip_per_component {
+                Limit::PerComponent
+            } else {
+                Limit::DirectionPreserving
+            },
+            u_max: self.params.actuator.u_max,
+        }
+    }
+
+    /// One sample at `time`: sets the held outputs and returns the advanced ξ (over `h`).
+    fn sample(&mut self, design: &Design, time: f64, h: f64) -> Result<[f64; 3], String> {
+        let ng = self.params.actuator.ng;
+        let r = self.reference(time);
+        let mut x = State9::zeros();
+        for i in 0..3 {
+            x[3 * i] = self.theta_m[i];
+            x[3 * i + 1] = self.omega_m[i];
+            x[3 * i + 2] = self.alpha_m[i];
+        }
+        let x_d = desired_state(&r.theta, &r.omega, &r.alpha, ng);
+        let jerk_m = r.jerk / ng;
+        let mut xi = Vector3::from(self.xi);
+        let (u, sigma) = match self.law {
+            Law::PismcContinuous | Law::PismcSign => {
+                let out =
+                    pismc_sample(&design.pismc, &self.tuning(), &mut xi, &x, &x_d, &jerk_m, h);
+                (out.u, out.sigma)
+            }
+            Law::Ijc => {
+                let per_joint =
+                    |v: &State9| core::array::from_fn(|i| [v[3 * i], v[3 * i + 1], v[3 * i + 2]]);
+                let u = design.ijc.sample(
+                    &per_joint(&x),
+                    &per_joint(&x_d),
+                    &jerk_m,
+                    self.params.actuator.u_max,
+                );
+                (u, Vector3::zeros())
+            }
+        };
+        if !(u.iter().chain(xi.iter()).all(|v| v.is_finite())) {
+            return Err(format!(
+                "the command is not finite at t = {time} (inputs theta_m = {:?}, omega_m = {:?}, alpha_m = {:?})",
+                self.theta_m, self.omega_m, self.alpha_m
+            ));
+        }
+        self.u = u.into();
+        self.sigma = sigma.into();
+        self.theta_d = r.theta.into();
+        self.e = core::array::from_fn(|i| ng * self.theta_m[i] - r.theta[i]);
+        Ok(xi.into())
+    }
+
+    /// Checks the parameters as a design and computes it (§7.1–7.4).
+    fn design(&self) -> Result<Design, String> {
+        for i in 0..3 {
+            if !(self.poles[i] < 0.0) {
+                return Err(format!(
+                    "poles[{}] = {} is not in the open left half-plane",
+                    i + 1,
+                    self.poles[i]
+                ));
+            }
+            if !(self.delta0[i] > 0.0) {
+                return Err(format!(
+                    "delta0[{}] = {} must be > 0",
+                    i + 1,
+                    self.delta0[i]
+                ));
+            }
+            if self.gamma[i] < 0.0 {
+                return Err(format!("gamma[{}] = {} must be >= 0", i + 1, self.gamma[i]));
+            }
+        }
+        if !(self.trajectory.move_time > 0.0) {
+            return Err(format!(
+                "move_time = {} must be > 0",
+                self.trajectory.move_time
+            ));
+        }
+        let p = &self.params;
+        let pose = Vector3::from(if self.nominal_at_goal {
+            self.trajectory.goal
+        } else {
+            self.nominal_theta
+        });
+        let kq = flow_gain_at(p, self.nominal_pl_ratio);
+        let nominal = JerkModel::at(p, self.nominal_payload, &pose, kq).ok_or(
+            "the nominal model is singular at nominal_theta/nominal_payload (I + ng²/Jm M not invertible)",
+        )?;
+        let m = mass_matrix(&p.arm, self.nominal_payload, &pose);
+        let act = &p.actuator;
+        let b_hat = Vector3::from_fn(|i, _| {
+            act.four_beta_over_vt() * act.dm * kq * act.kv / (act.jm + act.ng * act.ng * m[(i, i)])
+        });
+        let pismc = PismcDesign::new(nominal, &self.poles, &b_hat).ok_or(
+            "C B̄ is singular at the nominal point (check nominal_payload, nominal_pl_ratio and the plant parameters)",
+        )?;
+        let certificate = certify(p, &pismc, &self.trajectory)
+            .ok_or("the certificate's sampled model is singular somewhere along the move")?;
+        let mid = self.trajectory.at(self.trajectory.move_time / 2.0).theta;
+        let ijc = IjcDesign::new(p, &mid, self.ijc_payload, &self.poles);
+        Ok(Design {
+            pismc,
+            ijc,
+            certificate,
+        })
+    }
+}
+
+impl FmuModel for PismcController {
+    const MODEL_IDENTIFIER: &'static str = vars::MODEL_IDENTIFIER;
+    const GUID: &'static str = vars::GUID;
+    const VARIABLES: &'static [crate::fmi::variables::Variable] = vars::VARIABLES;
+
+    fn new() -> Self {
+        PismcController {
+            params: PlantParams::default(),
+            law: Law::PismcContinuous,
+            clip_per_component: false,
+            nominal_at_goal: true,
+            external_reference: false,
+            gamma_from_certificate: true,
+            gamma: [0.0; 3],
+            gamma_margin: 1.1,
+            delta0: [2.0; 3],
+            delta1: [0.0; 3],
+            poles: [-10.0, -15.0, -20.0],
+            nominal_payload: 10.0,
+            nominal_pl_ratio: 0.4,
+            nominal_theta: SepticMove::default().goal,
+            trajectory: SepticMove::default(),
+            ijc_payload: 5.0,
+            theta_m: [0.0; 3],
+            omega_m: [0.0; 3],
+            alpha_m: [0.0; 3],
+            reference_in: [[0.0; 3]; 4],
+            xi: [0.0; 3],
+            design: None,
+            gamma_effective: [0.0; 3],
+            gamma_certified: false,
+            u: [0.0; 3],
+            sigma: [0.0; 3],
+            theta_d: [0.0; 3],
+            e: [0.0; 3],
+        }
+    }
+
+    fn get_real(&self, vr: u32) -> f64 {
+        let Some(var) = Real::from_value_reference(vr) else {
+            return f64::NAN;
+        };
+        let cert = self.design.map(|d| d.certificate);
+        match var {
+            Real::ThetaM(i) => self.theta_m[i],
+            Real::OmegaM(i) => self.omega_m[i],
+            Real::AlphaM(i) => self.alpha_m[i],
+            Real::ThetaRef(i) => self.reference_in[0][i],
+            Real::OmegaRef(i) => self.reference_in[1][i],
+            Real::AlphaRef(i) => self.reference_in[2][i],
+            Real::JerkRef(i) => self.reference_in[3][i],
+            Real::U(i) => self.u[i],
+            Real::Sigma(i) => self.sigma[i],
+            Real::ThetaD(i) => self.theta_d[i],
+            Real::E(i) => self.e[i],
+            Real::Gamma(i) => self.gamma[i],
+            Real::GammaMargin => self.gamma_margin,
+            Real::Delta0(i) => self.delta0[i],
+            Real::Delta1(i) => self.delta1[i],
+            Real::Poles(i) => self.poles[i],
+            Real::NominalPayload => self.nominal_payload,
+            Real::NominalPlRatio => self.nominal_pl_ratio,
+            Real::NominalTheta(i) => self.nominal_theta[i],
+            Real::ThetaStart(i) => self.trajectory.start[i],
+            Real::ThetaGoal(i) => self.trajectory.goal[i],
+            Real::MoveTime => self.trajectory.move_time,
+            Real::IjcPayload => self.ijc_payload,
+            Real::Alpha => cert.map_or(0.0, |c| c.alpha),
+            Real::BetaS => cert.map_or(0.0, |c| c.beta_s),
+            Real::GammaMin(i) => cert.map_or(0.0, |c| c.gamma_min[i]),
+            Real::GammaEffective(i) => self.gamma_effective[i],
+            PHYSICAL_PARAMETERS!() => self.params.get(name_of(vr)).unwrap_or(f64::NAN),
+        }
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64) {
+        let Some(var) = Real::from_value_reference(vr) else {
+            return;
+        };
+        let slot = match var {
+            Real::ThetaM(i) => &mut self.theta_m[i],
+            Real::OmegaM(i) => &mut self.omega_m[i],
+            Real::AlphaM(i) => &mut self.alpha_m[i],
+            Real::ThetaRef(i) => &mut self.reference_in[0][i],
+            Real::OmegaRef(i) => &mut self.reference_in[1][i],
+            Real::AlphaRef(i) => &mut self.reference_in[2][i],
+            Real::JerkRef(i) => &mut self.reference_in[3][i],
+            Real::Gamma(i) => &mut self.gamma[i],
+            Real::GammaMargin => &mut self.gamma_margin,
+            Real::Delta0(i) => &mut self.delta0[i],
+            Real::Delta1(i) => &mut self.delta1[i],
+            Real::Poles(i) => &mut self.poles[i],
+            Real::NominalPayload => &mut self.nominal_payload,
+            Real::NominalPlRatio => &mut self.nominal_pl_ratio,
+            Real::NominalTheta(i) => &mut self.nominal_theta[i],
+            Real::ThetaStart(i) => &mut self.trajectory.start[i],
+            Real::ThetaGoal(i) => &mut self.trajectory.goal[i],
+            Real::MoveTime => &mut self.trajectory.move_time,
+            Real::IjcPayload => &mut self.ijc_payload,
+            PHYSICAL_PARAMETERS!() => match self.params.slot_mut(name_of(vr)) {
+                Some(slot) => slot,
+                None => return,
+            },
+            // Outputs and calculated parameters: the layer never lets a caller set them.
+            Real::U(_)
+            | Real::Sigma(_)
+            | Real::ThetaD(_)
+            | Real::E(_)
+            | Real::Alpha
+            | Real::BetaS
+            | Real::GammaMin(_)
+            | Real::GammaEffective(_) => return,
+        };
+        *slot = value;
+    }
+
+    fn get_integer(&self, vr: u32) -> i32 {
+        match Integer::from_value_reference(vr) {
+            Some(Integer::Law) => self.law as i32,
+            None => 0,
+        }
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32) {
+        match Integer::from_value_reference(vr) {
+            Some(Integer::Law) => {
+                if let Some(law) = Law::from_i32(value) {
+                    self.law = law;
+                }
+            }
+            None => {}
+        }
+    }
+
+    fn get_boolean(&self, vr: u32) -> bool {
+        match Boolean::from_value_reference(vr) {
+            Some(Boolean::ClipPerComponent) => self.clip_per_component,
+            Some(Boolean::NominalAtGoal) => self.nominal_at_goal,
+            Some(Boolean::ExternalReference) => self.external_reference,
+            Some(Boolean::GammaFromCertificate) => self.gamma_from_certificate,
+            Some(Boolean::GammaCertified) => self.gamma_certified,
+            None => false,
+        }
+    }
+
+    fn set_boolean(&mut self, vr: u32, value: bool) {
+        let slot = match Boolean::from_value_reference(vr) {
+            Some(Boolean::ClipPerComponent) => &mut self.clip_per_component,
+            Some(Boolean::NominalAtGoal) => &mut self.nominal_at_goal,
+            Some(Boolean::ExternalReference) => &mut self.external_reference,
+            Some(Boolean::GammaFromCertificate) => &mut self.gamma_from_certificate,
+            Some(Boolean::GammaCertified) | None => return,
+        };
+        *slot = value;
+    }
+
+    fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
+        let name = name_of(vr);
+        if PlantParams::must_be_positive(name) && value <= 0.0 {
+            return Err(format!("{name} = {value} must be > 0"));
+        }
+        Ok(())
+    }
+
+    fn initialize(&mut self, start_time: f64, log: &Logger) -> Result<(), String> {
+        let design = self.design()?;
+        let cert = design.certificate;
+        self.gamma_effective = if self.gamma_from_certificate {
+            cert.gamma_min.map(|g| self.gamma_margin * g)
+        } else {
+            self.gamma
+        };
+        self.gamma_certified =
+            cert.beta_s < 1.0 && (0..3).all(|i| self.gamma_effective[i] > cert.gamma_min[i]);
+        log.log(&Message::event(format!(
+            "certificate: alpha = {:.4}, beta_s = {:.4}, gamma bounds = [{:.3}, {:.3}, {:.3}], gamma in use = [{:.3}, {:.3}, {:.3}]",
+            cert.alpha,
+            cert.beta_s,
+            cert.gamma_min[0],
+            cert.gamma_min[1],
+            cert.gamma_min[2],
+            self.gamma_effective[0],
+            self.gamma_effective[1],
+            self.gamma_effective[2]
+        )));
+        if !self.gamma_certified && self.law != Law::Ijc {
+            log.log(&Message::warning(format!(
+                "gamma = {:?} does not satisfy the certificate (bounds {:?}, beta_s = {:.4}): the hitting condition is not guaranteed",
+                self.gamma_effective, cert.gamma_min, cert.beta_s
+            )));
+        }
+        self.xi = [0.0; 3];
+        // The outputs before the first step: the sample at t0, without advancing ξ.
+        self.sample(&design, start_time, 0.0)?;
+        self.design = Some(design);
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, h: f64, _log: &Logger) -> Result<(), String> {
+        let design = self
+            .design
+            .ok_or("no design (exitInitializationMode did not run)")?;
+        // `sample` writes nothing unless the command is finite, so an error leaves us unchanged.
+        self.xi = self.sample(&design, time, h)?;
+        Ok(())
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        let finite = self
+            .xi
+            .iter()
+            .chain(&self.u)
+            .chain(&self.sigma)
+            .chain(&self.gamma_effective)
+            .all(|v| v.is_finite());
+        if !finite {
+            return Err("the controller state is not finite".into());
+        }
+        Ok(())
+    }
+}
