@@ -100,3 +100,59 @@ fn print_reference_table() {
         }
     }
 }
+
+/// Issue #3's acceptance bounds on the paper's study, in-process (the fmpy tests repeat them
+/// through the binaries). Tolerances are the issue's; MODEL.md §8 gives the expected values.
+#[test]
+fn pismc_tracks_and_beats_ijc_at_both_payloads() {
+    let h = 1e-4;
+    let cont0 = run(1, 0.0, h, 4.0);
+    let cont10 = run(1, 10.0, h, 4.0);
+    let sign10 = run(2, 10.0, h, 4.0);
+    let ijc0 = run(3, 0.0, h, 4.0);
+    let ijc10 = run(3, 10.0, h, 4.0);
+    for i in 0..3 {
+        for (r, what) in [(&cont0, "0 kg"), (&cont10, "10 kg")] {
+            assert!(
+                r.max_error_deg[i] <= 0.5,
+                "PISMC {what} joint {}: max {}°",
+                i + 1,
+                r.max_error_deg[i]
+            );
+            assert!(
+                r.final_error_deg[i] <= 0.01,
+                "PISMC {what} joint {}: final {}°",
+                i + 1,
+                r.final_error_deg[i]
+            );
+        }
+        assert!(
+            ijc0.max_error_deg[i] >= 5.0 * cont0.max_error_deg[i],
+            "IJC 0 kg joint {}",
+            i + 1
+        );
+        assert!(
+            ijc10.max_error_deg[i] >= 5.0 * cont10.max_error_deg[i],
+            "IJC 10 kg joint {}",
+            i + 1
+        );
+        assert!(
+            cont10.max_error_deg[i] <= 1.5 * cont0.max_error_deg[i],
+            "payload sensitivity joint {}",
+            i + 1
+        );
+        assert!(
+            sign10.total_variation_per_s[i] >= 100.0 * cont10.total_variation_per_s[i],
+            "chattering joint {}: sign {} vs continuous {}",
+            i + 1,
+            sign10.total_variation_per_s[i],
+            cont10.total_variation_per_s[i]
+        );
+        assert!(
+            sign10.max_error_deg[i] <= 1.0,
+            "sign law 10 kg joint {}: {}°",
+            i + 1,
+            sign10.max_error_deg[i]
+        );
+    }
+}

@@ -261,11 +261,19 @@ def main(argv: list[str] | None = None) -> int:
             raise PackagingError(f"no model descriptions in {REPO / 'modelDescription'}")
         built = []
         for xml in xmls:
-            md = mdx.parse(xml)
+            # The file name is the modelIdentifier; an XML whose crate does not exist yet is not
+            # even parsed (it may be work in progress).
+            if args.only and xml.stem not in args.only:
+                continue
+            if not (REPO / "fmus" / mdx.crate_dir_name(xml.stem) / "Cargo.toml").is_file():
+                log(f"{xml.stem}: skipped (no crate fmus/{mdx.crate_dir_name(xml.stem)}/Cargo.toml yet)")
+                continue
+            try:
+                md = mdx.parse(xml)
+            except Exception as e:
+                raise PackagingError(f"{xml}: {e}") from e
             if xml.stem != md.model_identifier:
                 raise PackagingError(f"{xml}: file name must be the modelIdentifier {md.model_identifier}.xml")
-            if args.only and md.model_identifier not in args.only:
-                continue
             target = package_one(md, args.profile, args.out.resolve())
             if target is not None:
                 built.append(target)

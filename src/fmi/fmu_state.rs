@@ -24,7 +24,7 @@ const MAGIC: &[u8; 8] = b"HPFMUST\0";
 pub const FORMAT_VERSION: u32 = 1;
 
 /// Everything an instance is, minus its host-side identity (logger, name).
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Snapshot<M> {
     pub state: FmiState,
     pub time: f64,

@@ -1,0 +1,277 @@
+//! The FMI layer's rules, checked on the plant FMU in-process: the standard's call sequence,
+//! which variables may be set when, refusals that change nothing, and the FMU-state format.
+
+use hydro_pismc::fmi::fmu_state::{Snapshot, FORMAT_VERSION};
+use hydro_pismc::fmi::state_machine::FmiState;
+use hydro_pismc::fmi::{FmuModel, Instance, Logger};
+use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
+
+type P = HydraulicManipulator;
+
+fn vr(name: &str) -> u32 {
+    P::VARIABLES
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .value_reference
+}
+
+fn initialized() -> Instance<P> {
+    let mut i = Instance::<P>::new(Logger::silent());
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i
+}
+
+/// The instance's complete content, as bytes, to prove a refused call changed nothing.
+fn fingerprint(i: &Instance<P>) -> Vec<u8> {
+    i.snapshot("test").unwrap().encode().unwrap()
+}
+
+fn run_steps(i: &mut Instance<P>, n: usize, h: f64) {
+    for _ in 0..n {
+        let t = i.time();
+        let u = [2.0 * (7.0 * t).sin(), -1.5 * (5.0 * t).cos(), 1.0];
+        i.set_reals(&[vr("u[1]"), vr("u[2]"), vr("u[3]")], &u)
+            .unwrap();
+        i.do_step(t, h).unwrap();
+    }
+}
+
+#[test]
+fn calls_out_of_sequence_are_refused() {
+    let mut i = Instance::<P>::new(Logger::silent());
+    let mut out = [0.0];
+    // Instantiated: no doStep, no get, no exitInitializationMode, no terminate.
+    assert!(i.do_step(0.0, 1e-4).is_err());
+    assert!(i.get_reals(&[vr("theta[1]")], &mut out).is_err());
+    assert!(i.exit_initialization_mode().is_err());
+    assert!(i.terminate().is_err());
+    i.enter_initialization_mode().unwrap();
+    // Initialization mode: setupExperiment and a second enter are refused; doStep too.
+    assert!(i.setup_experiment(0.0, None).is_err());
+    assert!(i.enter_initialization_mode().is_err());
+    assert!(i.do_step(0.0, 1e-4).is_err());
+    i.exit_initialization_mode().unwrap();
+    assert_eq!(i.state(), FmiState::StepComplete);
+    assert!(i.exit_initialization_mode().is_err());
+    i.terminate().unwrap();
+    assert!(i.do_step(0.0, 1e-4).is_err());
+    assert!(i.set_reals(&[vr("u[1]")], &[1.0]).is_err());
+    // Terminated still allows reading results, and reset returns to the start values.
+    i.get_reals(&[vr("theta[1]")], &mut out).unwrap();
+    i.reset().unwrap();
+    assert_eq!(i.state(), FmiState::Instantiated);
+}
+
+#[test]
+fn fixed_parameters_are_settable_only_before_initialization_ends() {
+    let mut i = Instance::<P>::new(Logger::silent());
+    i.set_reals(&[vr("payload")], &[4.0]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.set_reals(&[vr("payload")], &[5.0]).unwrap();
+    i.exit_initialization_mode().unwrap();
+    let before = fingerprint(&i);
+    assert!(i.set_reals(&[vr("payload")], &[6.0]).is_err());
+    // Outputs are never settable.
+    assert!(i.set_reals(&[vr("theta[1]")], &[1.0]).is_err());
+    assert_eq!(before, fingerprint(&i));
+    // Inputs are.
+    i.set_reals(&[vr("u[2]")], &[1.0]).unwrap();
+}
+
+#[test]
+fn refused_values_change_nothing_even_in_a_batch() {
+    let mut i = initialized();
+    run_steps(&mut i, 10, 1e-4);
+    let before = fingerprint(&i);
+    let u = [vr("u[1]"), vr("u[2]")];
+    assert!(i.set_reals(&u, &[1.0, f64::NAN]).is_err());
+    assert!(i.set_reals(&u, &[1.0, f64::INFINITY]).is_err());
+    assert!(i.set_reals(&[vr("u[1]"), 9999], &[1.0, 1.0]).is_err());
+    // A Real reference through the Boolean API is unknown there.
+    assert!(i.set_booleans(&[vr("u[1]")], &[true]).is_err());
+    assert!(i.do_step(i.time() + 1.0, 1e-4).is_err());
+    assert!(i.do_step(i.time(), 0.0).is_err());
+    assert!(i.do_step(i.time(), -1e-4).is_err());
+    assert!(i.do_step(i.time(), f64::NAN).is_err());
+    assert_eq!(before, fingerprint(&i));
+    assert_eq!(
+        i.state(),
+        FmiState::StepComplete,
+        "refusals do not poison the instance"
+    );
+}
+
+#[test]
+fn out_of_range_parameters_are_refused_by_name() {
+    let mut i = Instance::<P>::new(Logger::silent());
+    for (name, bad) in [
+        ("payload", -1.0),
+        ("payload", 10.5),
+        ("beta_e", 0.0),
+        ("Vt", -1e-5),
+        ("Jm", 0.0),
+        ("Dm", 0.0),
+        ("Ps", -1.0),
+        ("integrator.max_step", 0.0),
+    ] {
+        let err = i.set_reals(&[vr(name)], &[bad]).unwrap_err();
+        assert!(err.contains(name), "message should name {name}: {err}");
+    }
+    let mut out = [0.0];
+    i.enter_initialization_mode().unwrap();
+    i.get_reals(&[vr("payload")], &mut out).unwrap();
+    assert_eq!(out[0], 0.0, "payload kept its start value");
+}
+
+#[test]
+fn a_pose_the_actuators_cannot_hold_is_refused_at_initialization() {
+    let mut i = Instance::<P>::new(Logger::silent());
+    // Ps = 10 bar cannot hold the horizontal arm (it needs ~75 bar at 10 kg).
+    i.set_reals(
+        &[vr("payload"), vr("theta0[2]"), vr("Ps")],
+        &[10.0, -1.5707963, 10e5],
+    )
+    .unwrap();
+    i.enter_initialization_mode().unwrap();
+    let err = i.exit_initialization_mode().unwrap_err();
+    assert!(err.contains("theta0"), "{err}");
+    assert_eq!(i.state(), FmiState::InitializationMode);
+}
+
+#[test]
+fn stop_time_is_enforced() {
+    let mut i = Instance::<P>::new(Logger::silent());
+    i.setup_experiment(0.0, Some(2e-4)).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.do_step(0.0, 1e-4).unwrap();
+    i.do_step(1e-4, 1e-4).unwrap();
+    assert!(i.do_step(2e-4, 1e-4).is_err());
+}
+
+#[test]
+fn fmu_state_round_trip_continues_bit_identically() {
+    let mut a = initialized();
+    run_steps(&mut a, 500, 1e-4);
+    let blob = a.snapshot("test").unwrap().encode().unwrap();
+    let mut b = Instance::<P>::new(Logger::silent());
+    let restored = b.deserialize(&blob).unwrap();
+    b.restore(&restored).unwrap();
+    run_steps(&mut a, 500, 1e-4);
+    run_steps(&mut b, 500, 1e-4);
+    assert_eq!(fingerprint(&a), fingerprint(&b));
+}
+
+#[test]
+fn every_corruption_of_a_state_is_rejected() {
+    let mut a = initialized();
+    run_steps(&mut a, 10, 1e-4);
+    let blob = a.snapshot("test").unwrap().encode().unwrap();
+    let i = Instance::<P>::new(Logger::silent());
+    for byte in 0..blob.len() {
+        for bit in 0..8 {
+            let mut bad = blob.clone();
+            bad[byte] ^= 1 << bit;
+            assert!(
+                i.deserialize(&bad).is_err(),
+                "bit {bit} of byte {byte} flipped was accepted"
+            );
+        }
+    }
+    for len in 0..blob.len() {
+        assert!(
+            i.deserialize(&blob[..len]).is_err(),
+            "truncation to {len} accepted"
+        );
+    }
+    let mut longer = blob.clone();
+    longer.push(0);
+    assert!(i.deserialize(&longer).is_err());
+    // An older format version.
+    let mut old = blob.clone();
+    old[8..12].copy_from_slice(&(FORMAT_VERSION - 1).to_le_bytes());
+    let err = i.deserialize(&old).unwrap_err();
+    assert!(err.contains("version"), "{err}");
+    // The other FMU's state.
+    let mut c = Instance::<PismcController>::new(Logger::silent());
+    c.enter_initialization_mode().unwrap();
+    c.exit_initialization_mode().unwrap();
+    let foreign = c.snapshot("test").unwrap().encode().unwrap();
+    let err = i.deserialize(&foreign).unwrap_err();
+    assert!(err.contains("another model"), "{err}");
+}
+
+#[test]
+fn a_well_formed_state_with_bad_values_is_rejected() {
+    let a = initialized();
+    let mut s: Snapshot<P> = a.snapshot("test").unwrap();
+    let mut bad = Instance::<P>::new(Logger::silent());
+    bad.set_reals(&[vr("payload")], &[3.0]).unwrap();
+    // Smuggle an out-of-range payload past the setters by editing a snapshot's model.
+    let mut model = s.model.clone();
+    model.set_real(vr("payload"), -5.0);
+    s.model = model;
+    let blob = s.encode().unwrap();
+    let err = bad.deserialize(&blob).unwrap_err();
+    assert!(err.contains("payload"), "{err}");
+}
+
+#[test]
+fn results_do_not_depend_on_how_the_run_is_cut() {
+    // The same piecewise-constant input (changing every 4e-4 s) in 1e-4 and 4e-4 steps.
+    let drive = |i: &mut Instance<P>, h: f64, n: usize| {
+        for _ in 0..n {
+            let t = i.time();
+            let k = (t / 4e-4 + 1e-6).floor() * 4e-4;
+            i.set_reals(
+                &[vr("u[1]"), vr("u[2]")],
+                &[(3.0 * k).sin(), 0.5 * (2.0 * k).cos()],
+            )
+            .unwrap();
+            i.do_step(t, h).unwrap();
+        }
+    };
+    let mut fine = initialized();
+    let mut coarse = initialized();
+    drive(&mut fine, 1e-4, 4000);
+    drive(&mut coarse, 4e-4, 1000);
+    let names = [
+        "theta_m[1]",
+        "theta_m[2]",
+        "omega_m[1]",
+        "omega_m[2]",
+        "p_L[1]",
+        "p_L[2]",
+    ];
+    let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+    let (mut a, mut b) = ([0.0; 6], [0.0; 6]);
+    fine.get_reals(&vrs, &mut a).unwrap();
+    coarse.get_reals(&vrs, &mut b).unwrap();
+    for k in 0..6 {
+        let rel = (a[k] - b[k]).abs() / a[k].abs().max(1e-3);
+        // integrator.max_step = 1e-4 in both: the sub-steps are the same, so only rounding differs.
+        assert!(rel < 1e-9, "{}: {} vs {} ({rel:e})", names[k], a[k], b[k]);
+    }
+}
+
+#[test]
+fn instances_on_threads_match_sequential_runs() {
+    let run = |payload: f64| {
+        let mut i = Instance::<P>::new(Logger::silent());
+        i.set_reals(&[vr("payload"), vr("theta0[2]")], &[payload, -0.5])
+            .unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        run_steps(&mut i, 2000, 1e-4);
+        fingerprint(&i)
+    };
+    let sequential: Vec<Vec<u8>> = (0..8).map(|k| run(k as f64)).collect();
+    let threaded: Vec<Vec<u8>> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..8).map(|k| s.spawn(move || run(k as f64))).collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(sequential, threaded);
+}
