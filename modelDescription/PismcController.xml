@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PismcController"
-  guid="{e33929e2-bca5-2fe5-9a59-84c762014eb4}"
+  guid="{dca5fb19-8234-586d-0357-37432a91e84b}"
   description="Proportional-Integral Sliding Mode Control of the hydraulic 3-DOF arm with the chattering-free continuous switching function, and the Independent Joint Control baseline. Sampled-data: each doStep(t_k, h) samples the inputs at t_k, computes u_k and holds it over [t_k, t_k+h]; outputs do not depend directly on inputs. Couple controller first, then plant (Gauss-Seidel): set the controller's inputs from the plant's outputs at t_k, step the controller, pass u to the plant, step the plant. A Jacobi master adds one sample of delay."
   author="hydro-pismc"
   version="0.1.0"
@@ -256,13 +256,13 @@
     <ScalarVariable name="delta1[3]" valueReference="109" causality="parameter" variability="fixed" initial="exact" description="Error-dependent boundary-layer term delta1 of the continuous law, joint 3">
       <Real unit="V/rad" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="poles[1]" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="Closed-loop pole 1 of every joint's error dynamics (< 0)">
+    <ScalarVariable name="poles[1]" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="Closed-loop pole 1 of every joint's error dynamics (must be negative)">
       <Real unit="1/s" start="-10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="poles[2]" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="Closed-loop pole 2 of every joint's error dynamics (< 0)">
+    <ScalarVariable name="poles[2]" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="Closed-loop pole 2 of every joint's error dynamics (must be negative)">
       <Real unit="1/s" start="-15.0"/>
     </ScalarVariable>
-    <ScalarVariable name="poles[3]" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="Closed-loop pole 3 of every joint's error dynamics (< 0)">
+    <ScalarVariable name="poles[3]" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="Closed-loop pole 3 of every joint's error dynamics (must be negative)">
       <Real unit="1/s" start="-20.0"/>
     </ScalarVariable>
     <ScalarVariable name="nominal_payload" valueReference="114" causality="parameter" variability="fixed" initial="exact" description="Payload of the nominal model">

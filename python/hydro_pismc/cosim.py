@@ -1,0 +1,240 @@
+"""Co-simulate the PismcController and HydraulicManipulator FMUs with fmpy (MODEL.md §8).
+
+Library use::
+
+    from hydro_pismc.cosim import Scenario, run, metrics
+    result = run("dist/HydraulicManipulator.fmu", "dist/PismcController.fmu",
+                 Scenario(law="pismc_continuous", payload=10.0))
+    print(metrics(result))
+
+Command line::
+
+    python -m hydro_pismc.cosim --law pismc_sign --payload 10 --csv out/sign_10kg.csv
+
+The time grid is exact (t_k = k·h, never accumulated). The default master is Gauss–Seidel,
+controller first: at t_k the controller's inputs are set from the plant's outputs, the controller
+steps (its u is the command for [t_k, t_k + h]), u goes to the plant, the plant steps. ``jacobi``
+steps both on the outputs of t_k and then exchanges, which adds one sample of delay.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import ctypes
+import sys
+import time as wallclock
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from fmpy.fmi2 import fmi2Real, fmi2ValueReference
+
+from .fmu import Fmu
+
+LAWS = {"pismc_continuous": 1, "pismc_sign": 2, "ijc": 3}
+JOINTS = (1, 2, 3)
+STATE = [f"{b}[{i}]" for b in ("theta_m", "omega_m", "alpha_m") for i in JOINTS]
+
+
+@dataclass
+class Scenario:
+    """One closed-loop run."""
+
+    law: str = "pismc_continuous"
+    payload: float = 0.0
+    h: float = 1e-4
+    t_end: float = 4.0
+    master: str = "gauss-seidel"
+    #: Extra start values by variable name, e.g. {"beta_e": 5e8} for the plant.
+    plant: dict = field(default_factory=dict)
+    controller: dict = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return f"{self.law}_{self.payload:g}kg"
+
+
+@dataclass
+class Result:
+    scenario: Scenario
+    t: np.ndarray  # (n,) sample times t_k
+    theta: np.ndarray  # (n, 3) link angle at t_k, rad
+    theta_d: np.ndarray  # (n, 3) desired link angle at t_k, rad
+    error: np.ndarray  # (n, 3) θ − θd at t_k, rad
+    u: np.ndarray  # (n, 3) command held over [t_k, t_k + h], V
+    sigma: np.ndarray  # (n, 3) sliding variable at t_k, V
+    p_l: np.ndarray  # (n, 3) load pressure at t_k, Pa
+    u_max: float
+    wall_time_s: float
+    fmu_time_s: float  # of wall_time_s, spent inside FMU calls
+
+
+class _Arrays:
+    """Preallocated ctypes buffers for one fmi2Get/SetReal call on a fixed reference list."""
+
+    def __init__(self, fmu: Fmu, names: list[str]):
+        n = len(names)
+        self.n = n
+        self.vr = (fmi2ValueReference * n)(*[fmu.vr(x) for x in names])
+        self.value = (fmi2Real * n)()
+
+    def values(self) -> np.ndarray:
+        return np.ctypeslib.as_array(self.value).copy()
+
+
+def _progress(k: int, n: int, started: float) -> None:
+    done = (k + 1) / n
+    elapsed = wallclock.perf_counter() - started
+    eta = elapsed / done - elapsed
+    print(f"\r  {done:6.1%}  {elapsed:6.1f} s elapsed, {eta:5.1f} s left", end="", file=sys.stderr)
+    if k + 1 == n:
+        print(file=sys.stderr)
+
+
+def run(
+    plant_fmu: str | Path,
+    controller_fmu: str | Path,
+    scenario: Scenario,
+    *,
+    progress: bool = False,
+) -> Result:
+    """Run the closed loop of ``scenario``; FMU paths may be .fmu files or extracted folders."""
+    if scenario.law not in LAWS:
+        raise ValueError(f"law must be one of {sorted(LAWS)}, not {scenario.law!r}")
+    if scenario.master not in ("gauss-seidel", "jacobi"):
+        raise ValueError("master must be 'gauss-seidel' or 'jacobi'")
+    h = scenario.h
+    n = int(round(scenario.t_end / h))
+    with Fmu(plant_fmu, instance_name="plant") as plant, Fmu(
+        controller_fmu, instance_name="controller"
+    ) as ctrl:
+        plant.initialize({"payload": scenario.payload, **scenario.plant})
+        ctrl.initialize({"law": LAWS[scenario.law], **scenario.controller})
+        u_max = ctrl.get1("u_max")
+
+        plant_out = _Arrays(plant, STATE + [f"theta[{i}]" for i in JOINTS] + [f"p_L[{i}]" for i in JOINTS])
+        ctrl_in = _Arrays(ctrl, STATE)
+        ctrl_out = _Arrays(
+            ctrl, [f"{b}[{i}]" for b in ("u", "sigma", "theta_d", "e") for i in JOINTS]
+        )
+        plant_in = _Arrays(plant, [f"u[{i}]" for i in JOINTS])
+        ps, cs = plant.slave, ctrl.slave
+        pc, cc = ps.component, cs.component
+
+        log_plant = np.empty((n, plant_out.n))
+        log_ctrl = np.empty((n, ctrl_out.n))
+        fmu_time = 0.0
+        started = wallclock.perf_counter()
+        tick = max(1, n // 20)
+        clock = wallclock.perf_counter
+        for k in range(n):
+            t = k * h
+            c0 = clock()
+            ps.fmi2GetReal(pc, plant_out.vr, plant_out.n, plant_out.value)
+            ctypes.memmove(ctrl_in.value, plant_out.value, ctypes.sizeof(ctrl_in.value))
+            if scenario.master == "jacobi":
+                # Both step on the outputs of t_k: the plant still holds u_{k-1}.
+                cs.fmi2SetReal(cc, ctrl_in.vr, ctrl_in.n, ctrl_in.value)
+                cs.fmi2DoStep(cc, t, h, 1)
+                ps.fmi2DoStep(pc, t, h, 1)
+                cs.fmi2GetReal(cc, ctrl_out.vr, ctrl_out.n, ctrl_out.value)
+                ctypes.memmove(plant_in.value, ctrl_out.value, ctypes.sizeof(plant_in.value))
+                ps.fmi2SetReal(pc, plant_in.vr, plant_in.n, plant_in.value)
+            else:
+                cs.fmi2SetReal(cc, ctrl_in.vr, ctrl_in.n, ctrl_in.value)
+                cs.fmi2DoStep(cc, t, h, 1)
+                cs.fmi2GetReal(cc, ctrl_out.vr, ctrl_out.n, ctrl_out.value)
+                ctypes.memmove(plant_in.value, ctrl_out.value, ctypes.sizeof(plant_in.value))
+                ps.fmi2SetReal(pc, plant_in.vr, plant_in.n, plant_in.value)
+                ps.fmi2DoStep(pc, t, h, 1)
+            fmu_time += clock() - c0
+            log_plant[k] = plant_out.value
+            log_ctrl[k] = ctrl_out.value
+            if progress and (k % tick == tick - 1 or k == n - 1):
+                _progress(k, n, started)
+        wall = wallclock.perf_counter() - started
+
+    return Result(
+        scenario=scenario,
+        t=np.arange(n) * h,
+        theta=log_plant[:, 9:12],
+        p_l=log_plant[:, 12:15],
+        u=log_ctrl[:, 0:3],
+        sigma=log_ctrl[:, 3:6],
+        theta_d=log_ctrl[:, 6:9],
+        error=log_ctrl[:, 9:12],
+        u_max=u_max,
+        wall_time_s=wall,
+        fmu_time_s=fmu_time,
+    )
+
+
+def metrics(r: Result) -> dict:
+    """Per joint: max, RMS and final |θ − θd| (deg), total variation of u per second (V/s),
+    and the time the command sat at the valve limit (s)."""
+    err = np.degrees(np.abs(r.error))
+    t_f = r.scenario.t_end
+    at_limit = np.abs(r.u) >= r.u_max * (1 - 1e-12)
+    return {
+        "max_error_deg": err.max(axis=0).tolist(),
+        "rms_error_deg": np.sqrt((err**2).mean(axis=0)).tolist(),
+        "final_error_deg": err[-1].tolist(),
+        "tv_u_per_s": (np.abs(np.diff(r.u, axis=0)).sum(axis=0) / t_f).tolist(),
+        "time_at_limit_s": (at_limit.sum(axis=0) * r.scenario.h).tolist(),
+    }
+
+
+def write_csv(r: Result, path: str | Path) -> None:
+    """One row per sample: t, θ, θd, e (deg), u, σ (V), p_L (bar)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    header = ["t"]
+    for base in ("theta_deg", "theta_d_deg", "e_deg", "u_V", "sigma_V", "p_L_bar"):
+        header += [f"{base}[{i}]" for i in JOINTS]
+    data = np.column_stack(
+        [
+            r.t,
+            np.degrees(r.theta),
+            np.degrees(r.theta_d),
+            np.degrees(r.error),
+            r.u,
+            r.sigma,
+            r.p_l * 1e-5,
+        ]
+    )
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(data.tolist())
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--plant", default="dist/HydraulicManipulator.fmu")
+    ap.add_argument("--controller", default="dist/PismcController.fmu")
+    ap.add_argument("--law", choices=sorted(LAWS), default="pismc_continuous")
+    ap.add_argument("--payload", type=float, default=0.0)
+    ap.add_argument("--h", type=float, default=1e-4, help="communication step = controller period")
+    ap.add_argument("--t-end", type=float, default=4.0)
+    ap.add_argument("--master", choices=("gauss-seidel", "jacobi"), default="gauss-seidel")
+    ap.add_argument("--csv", type=Path, help="write the trace here")
+    ap.add_argument("--plot", type=Path, help="write a PNG of errors and commands here")
+    args = ap.parse_args(argv)
+    sc = Scenario(law=args.law, payload=args.payload, h=args.h, t_end=args.t_end, master=args.master)
+    r = run(args.plant, args.controller, sc, progress=True)
+    m = metrics(r)
+    for key, values in m.items():
+        print(f"{key:>16}: " + "  ".join(f"{v:10.4g}" for v in values))
+    print(f"{'wall time':>16}: {r.wall_time_s:.2f} s ({r.fmu_time_s / r.wall_time_s:.0%} in FMU calls)")
+    if args.csv:
+        write_csv(r, args.csv)
+    if args.plot:
+        from .figures import errors_and_commands
+
+        errors_and_commands(r, args.plot)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,113 @@
+"""Figures of the closed-loop study (the paper's Figs. 1–5) and the controller's reference plot."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .cosim import Result, Scenario, metrics, run  # noqa: E402
+
+JOINT_NAMES = ("joint 1 (waist)", "joint 2 (shoulder)", "joint 3 (elbow)")
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _save(fig, png: str | Path) -> None:
+    png = Path(png)
+    png.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110, metadata={"Software": None})
+    plt.close(fig)
+
+
+def _per_joint(title: str, ylabel: str):
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True)
+    fig.suptitle(title)
+    for ax, name in zip(axes, JOINT_NAMES):
+        ax.set_ylabel(ylabel)
+        ax.set_title(name, fontsize=9, loc="left")
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("t (s)")
+    return fig, axes
+
+
+def desired_trajectory(r: Result, png: str | Path) -> None:
+    """Fig. 1: θd(t) per joint."""
+    fig, axes = _per_joint("Fig. 1 — desired trajectory θd", "θd (deg)")
+    for i, ax in enumerate(axes):
+        ax.plot(r.t, np.degrees(r.theta_d[:, i]))
+    _save(fig, png)
+
+
+def errors(results: list[tuple[str, Result]], title: str, png: str | Path) -> None:
+    """Joint errors θ − θd of several runs."""
+    fig, axes = _per_joint(title, "θ − θd (deg)")
+    for label, r in results:
+        for i, ax in enumerate(axes):
+            ax.plot(r.t, np.degrees(r.error[:, i]), label=label, lw=0.9)
+    axes[0].legend(fontsize=8)
+    _save(fig, png)
+
+
+def commands(results: list[tuple[str, Result]], title: str, png: str | Path) -> None:
+    """Valve commands u of several runs."""
+    fig, axes = _per_joint(title, "u (V)")
+    for label, r in results:
+        for i, ax in enumerate(axes):
+            ax.plot(r.t, r.u[:, i], label=label, lw=0.6)
+    axes[0].legend(fontsize=8)
+    _save(fig, png)
+
+
+def errors_and_commands(r: Result, png: str | Path) -> None:
+    """One run: errors on the left, commands on the right."""
+    fig, axes = plt.subplots(3, 2, figsize=(11, 7.5), sharex=True)
+    fig.suptitle(f"{r.scenario.law}, payload {r.scenario.payload:g} kg, h = {r.scenario.h:g} s")
+    for i in range(3):
+        axes[i, 0].plot(r.t, np.degrees(r.error[:, i]), lw=0.9)
+        axes[i, 0].set_ylabel(f"e{i + 1} (deg)")
+        axes[i, 1].plot(r.t, r.u[:, i], lw=0.6)
+        axes[i, 1].set_ylabel(f"u{i + 1} (V)")
+        for ax in axes[i]:
+            ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("t (s)")
+    _save(fig, png)
+
+
+def _staged_plant() -> Path:
+    """An extracted-FMU folder of the plant from this checkout's release build (the controller's
+    reference run needs a plant; the packager builds the plant first)."""
+    lib = REPO / "target" / "release" / "libhydraulic_manipulator.so"
+    if not lib.is_file():
+        subprocess.run(["cargo", "build", "--release", "-p", "hydraulic_manipulator"], cwd=REPO, check=True)
+    stage = Path(tempfile.mkdtemp(prefix="plant_for_controller_doc_"))
+    (stage / "binaries" / "linux64").mkdir(parents=True)
+    shutil.copyfile(REPO / "modelDescription" / "HydraulicManipulator.xml", stage / "modelDescription.xml")
+    shutil.copyfile(lib, stage / "binaries" / "linux64" / "HydraulicManipulator.so")
+    return stage
+
+
+def controller_reference_plot(fmu: str | Path, png: str | Path) -> dict:
+    """The controller's documentation run: PISMC (continuous) at 10 kg with the plant."""
+    plant = _staged_plant()
+    try:
+        sc = Scenario(law="pismc_continuous", payload=10.0)
+        r = run(plant, fmu, sc)
+    finally:
+        shutil.rmtree(plant, ignore_errors=True)
+    errors_and_commands(r, png)
+    m = metrics(r)
+    worst = ", ".join(f"{v:.3f}" for v in m["max_error_deg"])
+    caption = (
+        f"Closed loop with the HydraulicManipulator FMU, PISMC with the continuous switching function, "
+        f"payload 10 kg, default move, h = 1e-4 s, Gauss–Seidel coupling: max |θ − θd| = [{worst}] deg"
+    )
+    return {"caption": caption, "metrics": m}

@@ -1,0 +1,105 @@
+"""The paper's study (MODEL.md §8): PISMC against IJC at 0 and 10 kg, sign against continuous
+switching, as figures and a summary table.
+
+    python -m hydro_pismc.study --out out
+
+writes out/fig1_desired_trajectory.png … out/fig5_continuous_errors_10kg.png, out/summary.md and
+out/summary.csv (max, RMS and final |θ − θd| per joint, total variation of u per second, time at
+the valve limit), plus one CSV trace per scenario in out/runs/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+from . import figures
+from .cosim import Scenario, metrics, run, write_csv
+
+SCENARIOS = [
+    Scenario(law="pismc_continuous", payload=0.0),
+    Scenario(law="pismc_continuous", payload=10.0),
+    Scenario(law="pismc_sign", payload=0.0),
+    Scenario(law="pismc_sign", payload=10.0),
+    Scenario(law="ijc", payload=0.0),
+    Scenario(law="ijc", payload=10.0),
+    Scenario(law="pismc_continuous", payload=10.0, master="jacobi"),
+]
+
+COLUMNS = ("max_error_deg", "rms_error_deg", "final_error_deg", "tv_u_per_s", "time_at_limit_s")
+
+
+def label(sc: Scenario) -> str:
+    master = "" if sc.master == "gauss-seidel" else f", {sc.master}"
+    return f"{sc.law}, {sc.payload:g} kg{master}"
+
+
+def write_summary(rows: list[tuple[Scenario, dict, float]], out: Path) -> None:
+    with (out / "summary.csv").open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["law", "payload_kg", "master", "joint", *COLUMNS, "wall_time_s"])
+        for sc, m, wall in rows:
+            for j in range(3):
+                w.writerow([sc.law, sc.payload, sc.master, j + 1, *(f"{m[c][j]:.6g}" for c in COLUMNS), f"{wall:.2f}"])
+    lines = [
+        "# Closed-loop study (MODEL.md §8): default move, h = 1e-4 s, 4 s",
+        "",
+        "Per joint 1 / 2 / 3. Errors in degrees; TV(u) = Σ|u_{k+1} − u_k| / t_f in V/s; time at the valve limit in s.",
+        "",
+        "| scenario | max error | RMS error | final error | TV(u) | at limit |",
+        "|---|---|---|---|---|---|",
+    ]
+    for sc, m, _ in rows:
+        cells = [" / ".join(f"{v:.3g}" for v in m[c]) for c in COLUMNS]
+        lines.append(f"| {label(sc)} | " + " | ".join(cells) + " |")
+    (out / "summary.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--plant", default="dist/HydraulicManipulator.fmu")
+    ap.add_argument("--controller", default="dist/PismcController.fmu")
+    ap.add_argument("--out", type=Path, default=Path("out"))
+    args = ap.parse_args(argv)
+    out: Path = args.out
+    (out / "runs").mkdir(parents=True, exist_ok=True)
+    results = {}
+    rows = []
+    for sc in SCENARIOS:
+        print(f"[study] {label(sc)}", file=sys.stderr)
+        r = run(args.plant, args.controller, sc, progress=True)
+        results[(sc.law, sc.payload, sc.master)] = r
+        write_csv(r, out / "runs" / f"{sc.name}_{sc.master}.csv")
+        rows.append((sc, metrics(r), r.wall_time_s))
+    gs = lambda law, mp: results[(law, mp, "gauss-seidel")]  # noqa: E731
+    figures.desired_trajectory(gs("pismc_continuous", 0.0), out / "fig1_desired_trajectory.png")
+    figures.errors(
+        [("PISMC (continuous)", gs("pismc_continuous", 0.0)), ("IJC", gs("ijc", 0.0))],
+        "Fig. 2 — joint errors, PISMC vs IJC, 0 kg",
+        out / "fig2_errors_pismc_vs_ijc_0kg.png",
+    )
+    figures.errors(
+        [("PISMC (continuous)", gs("pismc_continuous", 10.0)), ("IJC", gs("ijc", 10.0))],
+        "Fig. 3 — joint errors, PISMC vs IJC, 10 kg",
+        out / "fig3_errors_pismc_vs_ijc_10kg.png",
+    )
+    figures.commands(
+        [("sign function", gs("pismc_sign", 10.0)), ("continuous function", gs("pismc_continuous", 10.0))],
+        "Fig. 4 — control input, sign vs continuous switching, 10 kg",
+        out / "fig4_control_input_sign_vs_continuous.png",
+    )
+    figures.errors(
+        [("continuous, Gauss–Seidel", gs("pismc_continuous", 10.0)),
+         ("continuous, Jacobi (one sample delay)", results[("pismc_continuous", 10.0, "jacobi")])],
+        "Fig. 5 — joint errors with the continuous function, 10 kg",
+        out / "fig5_continuous_errors_10kg.png",
+    )
+    write_summary(rows, out)
+    print((out / "summary.md").read_text(encoding="utf-8"))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
