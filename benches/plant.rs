@@ -1,1 +1,35 @@
-fn main() {}
+//! Plant hot paths: one `derivatives` evaluation and one 1e-4 s co-simulation step
+//! (one RK4 step = four evaluations).
+
+use std::hint::black_box;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use hydro_pismc::plant::{derivatives, Plant, PlantParams};
+use nalgebra::Vector3;
+
+fn bench_plant(c: &mut Criterion) {
+    let params = PlantParams {
+        payload: 10.0,
+        ..PlantParams::default()
+    };
+    let mut plant = Plant::at_rest(params, &Vector3::new(0.5, -1.2, 0.8));
+    plant.u = Vector3::new(0.3, -0.2, 0.1);
+    // Move off the exact equilibrium so every term is non-zero.
+    plant.step(1e-2, 1e-4).unwrap();
+    let state = plant.state;
+    let u = plant.u;
+
+    c.bench_function("derivatives", |b| {
+        b.iter(|| derivatives(black_box(&params), black_box(&state), black_box(&u)))
+    });
+    c.bench_function("Plant::step(1e-4, 1e-4)", |b| {
+        b.iter(|| {
+            let mut p = black_box(plant);
+            p.step(1e-4, 1e-4).unwrap();
+            p.state
+        })
+    });
+}
+
+criterion_group!(benches, bench_plant);
+criterion_main!(benches);

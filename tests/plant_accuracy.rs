@@ -70,21 +70,37 @@ fn cases() -> Vec<(Vector3<f64>, f64)> {
     ]
 }
 
+fn check_case(theta0: Vector3<f64>, mp: f64) {
+    let fine = run(&theta0, mp, H / 16.0);
+    let coarse = run(&theta0, mp, H);
+    let (dev, which) = relative_deviation(&coarse, &fine);
+    eprintln!(
+        "θ0 = {:?}, mp = {mp}: max relative deviation {dev:e} (state {which})",
+        theta0.as_slice()
+    );
+    assert!(
+        dev <= 1e-6,
+        "θ0 = {theta0:?}, mp = {mp}: deviation {dev:e} in state {which}"
+    );
+}
+
+// One test per case so the harness runs them in parallel.
 #[test]
-fn rk4_at_1e_4_meets_1e_6_relative() {
-    for (theta0, mp) in cases() {
-        let fine = run(&theta0, mp, H / 16.0);
-        let coarse = run(&theta0, mp, H);
-        let (dev, which) = relative_deviation(&coarse, &fine);
-        eprintln!(
-            "θ0 = {:?}, mp = {mp}: max relative deviation {dev:e} (state {which})",
-            theta0.as_slice()
-        );
-        assert!(
-            dev <= 1e-6,
-            "θ0 = {theta0:?}, mp = {mp}: deviation {dev:e} in state {which}"
-        );
-    }
+fn rk4_at_1e_4_meets_1e_6_relative_upright_empty() {
+    let (theta0, mp) = cases()[0];
+    check_case(theta0, mp);
+}
+
+#[test]
+fn rk4_at_1e_4_meets_1e_6_relative_upright_10kg() {
+    let (theta0, mp) = cases()[1];
+    check_case(theta0, mp);
+}
+
+#[test]
+fn rk4_at_1e_4_meets_1e_6_relative_reach_10kg() {
+    let (theta0, mp) = cases()[2];
+    check_case(theta0, mp);
 }
 
 #[test]

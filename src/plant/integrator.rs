@@ -26,8 +26,8 @@ pub fn rk4_step<const N: usize>(
 /// (the sub-step is then longer than `max_step` by at most that fraction, which is harmless).
 pub fn substep_count(h: f64, max_step: f64) -> usize {
     let r = h / max_step;
-    if !(r > 1.0) {
-        // Also catches NaN and h ≤ 0: one step (of length h) is the only sensible answer.
+    if r.is_nan() || r <= 1.0 {
+        // h ≤ max_step, h ≤ 0 or NaN: one step (of length h) is the only sensible answer.
         return 1;
     }
     let n = (r * (1.0 - 1e-9)).ceil();

@@ -15,7 +15,7 @@ pub mod param_names;
 pub mod params;
 pub mod state;
 
-mod plant;
+mod simulator;
 
 pub use actuator::{flow_gain, pressure_saturated, spool_displacement, third_order, ThirdOrder};
 pub use arm::{
@@ -25,5 +25,5 @@ pub use arm::{
 pub use dynamics::{derivatives, equilibrium, link_torque, motor_acceleration, pressure_rate};
 pub use integrator::{integrate, rk4_step, substep_count};
 pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};
-pub use plant::{Plant, PlantError, StepReport};
+pub use simulator::{Plant, PlantError, StepReport};
 pub use state::PlantState;
