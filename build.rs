@@ -146,6 +146,9 @@ fn check_guid(path: &Path, text: &str, guid: &str) {
     }
 }
 
+/// A variable as a member of its generated enum variant: value reference and 0-based index.
+type Member = (u32, Option<usize>);
+
 /// `theta_m[2]` -> (`theta_m`, Some(1)); `payload` -> (`payload`, None).
 fn split_name(name: &str) -> (String, Option<usize>) {
     if let Some(open) = name.find('[') {
@@ -193,8 +196,8 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
         .collect();
 
     let mut table = String::new();
-    // (type enum, variant) -> list of (vr, index)
-    let mut variants: BTreeMap<(&str, String), Vec<(u32, Option<usize>)>> = BTreeMap::new();
+    // (type enum, variant) -> its members' (value reference, array index)
+    let mut variants: BTreeMap<(&str, String), Vec<Member>> = BTreeMap::new();
     let mut seen = BTreeMap::new();
     for v in &md.model_variables.variables {
         let (kind, attrs) = match (&v.real, &v.integer, &v.boolean, &v.enumeration) {

@@ -36,12 +36,8 @@ fn b3_matches_the_printed_nominal_value() {
         }
     }
     let c_printed = [9.836e-5, 1.0660e-4, 2.6545e-5];
-    for i in 0..3 {
-        assert!(
-            (d.c[i] - c_printed[i]).abs() / c_printed[i] < 5e-4,
-            "c[{i}] = {}",
-            d.c[i]
-        );
+    for (i, want) in c_printed.iter().enumerate() {
+        assert!((d.c[i] - want).abs() / want < 5e-4, "c[{i}] = {}", d.c[i]);
     }
 }
 

@@ -132,7 +132,7 @@ fn a_pose_the_actuators_cannot_hold_is_refused_at_initialization() {
     // Ps = 10 bar cannot hold the horizontal arm (it needs ~75 bar at 10 kg).
     i.set_reals(
         &[vr("payload"), vr("theta0[2]"), vr("Ps")],
-        &[10.0, -1.5707963, 10e5],
+        &[10.0, -std::f64::consts::FRAC_PI_2, 10e5],
     )
     .unwrap();
     i.enter_initialization_mode().unwrap();

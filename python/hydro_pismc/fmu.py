@@ -18,6 +18,7 @@ from __future__ import annotations
 import ctypes
 import shutil
 import tempfile
+import weakref
 from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
@@ -88,6 +89,8 @@ class Fmu:
             self.directory = fmu
         else:
             self._tempdir = Path(tempfile.mkdtemp(prefix="hydro_pismc_fmu_"))
+            # Removed on close(), or at the latest when the interpreter exits.
+            self._finalizer = weakref.finalize(self, shutil.rmtree, self._tempdir, True)
             self.directory = extract(fmu, self._tempdir)
         self.md = mdx.parse(self.directory / "modelDescription.xml")
         self.instance_name = instance_name
@@ -257,7 +260,7 @@ class Fmu:
 
     def _cleanup_dir(self) -> None:
         if self._tempdir is not None:
-            shutil.rmtree(self._tempdir, ignore_errors=True)
+            self._finalizer()
             self._tempdir = None
 
     def __enter__(self) -> Fmu:

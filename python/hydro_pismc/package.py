@@ -20,6 +20,7 @@ Any failure stops the run with a non-zero exit status and says what failed.
 from __future__ import annotations
 
 import argparse
+import ctypes
 import hashlib
 import html
 import json
@@ -106,7 +107,9 @@ def check_binary(lib: Path, md: mdx.ModelDescription) -> None:
         raise PackagingError(
             f"{lib} does not contain the GUID {md.guid} of {md.path}: binary and XML are from different builds"
         )
-    missing = [f for f in REQUIRED_FUNCTIONS if f.encode() + b"\0" not in data]
+    # Look the functions up in the dynamic symbol table, the way an FMI importer does.
+    handle = ctypes.CDLL(str(lib), mode=os.RTLD_LOCAL)
+    missing = [f for f in REQUIRED_FUNCTIONS if not hasattr(handle, f)]
     if missing:
         raise PackagingError(f"{lib} does not export {', '.join(missing)}")
 
@@ -137,6 +140,14 @@ img { max-width: 100%; }
 """.strip()
 
 
+def strip_leading_comment(fragment: str) -> str:
+    """The fragments open with a comment for their maintainers; the FMU's page does not need it."""
+    text = fragment.strip()
+    if text.startswith("<!--"):
+        text = text[text.index("-->") + 3 :].strip()
+    return text
+
+
 def index_html(md: mdx.ModelDescription, fragment: str, summary: dict) -> str:
     e = html.escape
     cs = md.co_simulation
@@ -163,7 +174,7 @@ version {e(md.version or "")}, GUID <code>{e(md.guid)}</code>. Default experimen
 {e(de.get("startTime", "0"))} s, stop {e(de.get("stopTime", "-"))} s, step {e(de.get("stepSize", "-"))} s.
 {counts["input"]} inputs, {counts["output"]} outputs, {counts["parameter"]} parameters.</p>
 
-{fragment.strip()}
+{strip_leading_comment(fragment)}
 
 <h2 id="reference-run">Reference run</h2>
 <p>{e(summary["caption"])}. Produced by this very binary through fmpy when the FMU was packaged.</p>

@@ -115,8 +115,13 @@ def render_readme(text: str, descriptions: list[mdx.ModelDescription]) -> str:
     return text
 
 
-def _descriptions() -> list[mdx.ModelDescription]:
-    return [mdx.parse(p) for p in sorted((REPO / "modelDescription").glob("*.xml"))]
+def _descriptions(text: str) -> list[mdx.ModelDescription]:
+    """The model descriptions whose tables the README carries (by their markers)."""
+    return [
+        mdx.parse(p)
+        for p in sorted((REPO / "modelDescription").glob("*.xml"))
+        if _markers(p.stem)[0] in text
+    ]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -131,7 +136,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     readme = REPO / "README.md"
     text = readme.read_text()
-    new = render_readme(text, _descriptions())
+    new = render_readme(text, _descriptions(text))
     if args.update_readme:
         if new != text:
             readme.write_text(new)

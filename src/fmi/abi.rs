@@ -211,22 +211,26 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     })
 }
 
+/// An [`Instance`] getter for one value type.
+pub type Getter<M, T> = fn(&Instance<M>, &[u32], &mut [T]) -> Result<(), Failure>;
+/// An [`Instance`] setter for one value type.
+pub type Setter<M, T> = fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Failure>;
+
 /// # Safety
 /// Pointers NULL or valid for their counts.
-pub unsafe fn get_values<M: FmuModel, T: Copy, C: Copy>(
+pub unsafe fn get_values<M: FmuModel, T: Copy + Default, C: Copy>(
     c: fmi2Component,
     function: &'static str,
     vr: *const fmi2ValueReference,
     n: usize,
     value: *mut C,
-    get: fn(&Instance<M>, &[u32], &mut [T]) -> Result<(), Failure>,
+    get: Getter<M, T>,
     convert: fn(T) -> C,
-    zero: T,
 ) -> fmi2Status {
     with_instance::<M>(c, function, |inst| {
         let vrs = slice(vr, n, &format!("{function}: vr"))?;
         let out = slice_mut(value, n, &format!("{function}: value"))?;
-        let mut buffer = vec![zero; n];
+        let mut buffer = vec![T::default(); n];
         get(inst, vrs, &mut buffer)?;
         for (o, b) in out.iter_mut().zip(buffer) {
             *o = convert(b);
@@ -243,7 +247,7 @@ pub unsafe fn set_values<M: FmuModel, T: Copy, C: Copy>(
     vr: *const fmi2ValueReference,
     n: usize,
     value: *const C,
-    set: fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Failure>,
+    set: Setter<M, T>,
     convert: fn(C) -> T,
 ) -> fmi2Status {
     with_instance::<M>(c, function, |inst| {
@@ -598,7 +602,6 @@ macro_rules! export_fmu {
                     v,
                     Instance::<M>::get_integers,
                     |x| x,
-                    0,
                 )
             }
             #[no_mangle]
@@ -616,7 +619,6 @@ macro_rules! export_fmu {
                     v,
                     Instance::<M>::get_booleans,
                     |x| x as fmi2Boolean,
-                    false,
                 )
             }
             #[no_mangle]

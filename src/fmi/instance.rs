@@ -179,8 +179,22 @@ impl<M: FmuModel> Instance<M> {
         for &vr in vrs {
             self.lookup(value_type, vr, function)?;
         }
+        // In initialization mode the initial unknowns are what exitInitializationMode would
+        // compute from the values set so far (FMI 2.0 §3.2.3): compute them on a copy.
+        let preview;
+        let model = if self.state == FmiState::InitializationMode {
+            let mut m = self.model.clone();
+            m.initialize(self.start_time, &Logger::silent())
+                .map_err(|e| {
+                    format!("{function}: the initial values cannot be computed yet: {e}")
+                })?;
+            preview = m;
+            &preview
+        } else {
+            &self.model
+        };
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = get(&self.model, vr);
+            *o = get(model, vr);
         }
         Ok(())
     }

@@ -10,6 +10,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Generated from `modelDescription/HydraulicManipulator.xml` by build.rs.
+#[allow(clippy::all)]
 pub mod vars {
     include!(concat!(
         env!("OUT_DIR"),
@@ -217,6 +218,15 @@ impl FmuModel for HydraulicManipulator {
                 self.u
             )
         })?;
+        // The held outputs must be finite too: a state can stay finite while θ̈m overflows.
+        let alpha_m = plant.alpha_m();
+        let tau = plant.tau();
+        if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
+            return Err(format!(
+                "the motor accelerations or link torques became non-finite (theta_m = {:?}); the state stays at t = {time}",
+                plant.state.theta_m.as_slice()
+            ));
+        }
         self.state = plant.state;
         self.update_outputs(time + h, log);
         Ok(())

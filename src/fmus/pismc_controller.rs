@@ -16,6 +16,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Generated from `modelDescription/PismcController.xml` by build.rs.
+#[allow(clippy::all)]
 pub mod vars {
     include!(concat!(env!("OUT_DIR"), "/PismcController_variables.rs"));
 }
@@ -172,14 +173,14 @@ impl PismcController {
     /// Checks the parameters as a design and computes it (§7.1–7.4).
     fn design(&self) -> Result<Design, String> {
         for i in 0..3 {
-            if !(self.poles[i] < 0.0) {
+            if self.poles[i] >= 0.0 {
                 return Err(format!(
                     "poles[{}] = {} is not in the open left half-plane",
                     i + 1,
                     self.poles[i]
                 ));
             }
-            if !(self.delta0[i] > 0.0) {
+            if self.delta0[i] <= 0.0 {
                 return Err(format!(
                     "delta0[{}] = {} must be > 0",
                     i + 1,
@@ -190,7 +191,7 @@ impl PismcController {
                 return Err(format!("gamma[{}] = {} must be >= 0", i + 1, self.gamma[i]));
             }
         }
-        if !(self.trajectory.move_time > 0.0) {
+        if self.trajectory.move_time <= 0.0 {
             return Err(format!(
                 "move_time = {} must be > 0",
                 self.trajectory.move_time

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Creates .venv (python3 -m venv) and installs the pinned requirements.txt into it.
+# Idempotent: a second run with unchanged requirements does nothing.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+PYTHON="${PYTHON:-python3}"
+VENV=.venv
+STAMP="$VENV/.requirements.sha256"
+want="$(sha256sum requirements.txt | cut -d' ' -f1)"
+
+if [ ! -x "$VENV/bin/python" ]; then
+    echo "[setup] creating $VENV with $("$PYTHON" --version)"
+    "$PYTHON" -m venv "$VENV"
+fi
+if [ -f "$STAMP" ] && [ "$(cat "$STAMP")" = "$want" ]; then
+    echo "[setup] $VENV is up to date with requirements.txt"
+    exit 0
+fi
+echo "[setup] installing requirements.txt into $VENV"
+"$VENV/bin/python" -m pip install --quiet -r requirements.txt
+"$VENV/bin/python" -m pip check
+echo "$want" > "$STAMP"
+echo "[setup] done"

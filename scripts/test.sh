@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The test command: formatting, lints, Rust tests, packaging, the Python (fmpy) tests.
+# Fails on the first failure.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+bash scripts/setup.sh  # idempotent: a no-op when .venv matches requirements.txt
+PY=.venv/bin/python
+export PYTHONPATH="$PWD/python${PYTHONPATH:+:$PYTHONPATH}"
+
+echo "[test] cargo fmt --check"
+cargo fmt --all --check
+echo "[test] cargo clippy"
+cargo clippy --workspace --all-targets -- -D warnings
+echo "[test] cargo test"
+cargo test --workspace
+echo "[test] package the FMUs"
+"$PY" -m hydro_pismc.package --out dist
+echo "[test] pytest tests/python"
+rc=0
+"$PY" -m pytest tests/python "$@" || rc=$?
+if [ "$rc" -eq 5 ]; then
+    echo "[test] pytest collected no tests: that is a failure" >&2
+    exit 1
+fi
+exit "$rc"
