@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main command: set up, build and package the FMUs, then the open-loop reference run of the
-# plant, written to out/ (plot and CSV). The closed-loop study will be added here.
+# plant and the closed-loop study (MODEL.md §8), written to out/ (figures, summary, CSV traces).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -12,4 +12,6 @@ export PYTHONPATH="$PWD/python${PYTHONPATH:+:$PYTHONPATH}"
 mkdir -p out
 "$PY" -m hydro_pismc.reference --fmu dist/HydraulicManipulator.fmu \
     --png out/plant_open_loop.png --csv out/plant_open_loop.csv
-echo "[run] FMUs in dist/, results in out/"
+"$PY" -m hydro_pismc.study --plant dist/HydraulicManipulator.fmu \
+    --controller dist/PismcController.fmu --out out
+echo "[run] FMUs in dist/, results in out/ (figures, summary.md, summary.csv, runs/)"
