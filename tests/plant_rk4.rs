@@ -37,16 +37,20 @@ fn convergence_order_on_closed_form_ode() {
     let err = |dt: f64| {
         (integrate(|x: &SVector<f64, 2>| a * x, &x0, t_end, dt).0 - exact(t_end, &x0)).norm()
     };
-    let (e1, e2, e3) = (err(0.1), err(0.05), err(0.025));
+    assert_fourth_order("linear ODE", [err(0.1), err(0.05), err(0.025)]);
+}
+
+/// Errors at steps dt, dt/2, dt/4 of a fourth-order method shrink by 2⁴ = 16 per halving.
+fn assert_fourth_order(what: &str, [e1, e2, e3]: [f64; 3]) {
     eprintln!(
-        "linear-ODE RK4 errors {e1:e} {e2:e} {e3:e}, ratios {} {}",
+        "{what}: RK4 errors {e1:e} {e2:e} {e3:e}, ratios {} {}",
         e1 / e2,
         e2 / e3
     );
     for r in [e1 / e2, e2 / e3] {
         assert!(
             (12.0..20.0).contains(&r),
-            "error ratio {r} (errors {e1:e}, {e2:e}, {e3:e})"
+            "{what}: error ratio {r} (errors {e1:e}, {e2:e}, {e3:e})"
         );
     }
 }
@@ -77,18 +81,7 @@ fn convergence_order_on_the_plant() {
     let t_end = 0.05;
     let reference = integrate(f, &x0, t_end, 1e-4 / 64.0).0;
     let err = |dt: f64| scaled_err(&integrate(f, &x0, t_end, dt).0, &reference);
-    let (e1, e2, e3) = (err(4e-4), err(2e-4), err(1e-4));
-    eprintln!(
-        "plant RK4 errors {e1:e} {e2:e} {e3:e}, ratios {} {}",
-        e1 / e2,
-        e2 / e3
-    );
-    for r in [e1 / e2, e2 / e3] {
-        assert!(
-            (12.0..20.0).contains(&r),
-            "error ratio {r} (errors {e1:e}, {e2:e}, {e3:e})"
-        );
-    }
+    assert_fourth_order("plant", [err(4e-4), err(2e-4), err(1e-4)]);
 }
 
 #[test]
