@@ -1,11 +1,13 @@
 //! The HydraulicManipulator FMU: the plant of MODEL.md §1–5 behind the FMI layer.
 //!
 //! Outputs are functions of the state only (no direct feedthrough from `u`), so they are computed
-//! once at initialization and after every step and held until the next one.
+//! once at initialization and after every step (one arm evaluation) and held until the next one.
 
 use crate::fmi::logging::Message;
 use crate::fmi::{FmuModel, Logger};
-use crate::plant::{equilibrium, JointLimits, Plant, PlantParams, PlantState};
+use crate::plant::{
+    equilibrium, motor_acceleration_and_link_torque, JointLimits, Plant, PlantParams, PlantState,
+};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -53,11 +55,9 @@ impl HydraulicManipulator {
         }
     }
 
-    /// Recomputes the held outputs and reports the edges of limit excursions and pressure clamps.
-    fn update_outputs(&mut self, time: f64, log: &Logger) {
+    /// Updates the limit and clamp flags and logs where they change (once per excursion).
+    fn report_edges(&mut self, time: f64, log: &Logger) {
         let plant = self.plant();
-        self.alpha_m = plant.alpha_m().into();
-        self.tau = plant.tau().into();
         let excursion = plant.excursion(&JointLimits::default());
         let saturated = plant.pressure_saturated();
         let theta = plant.theta();
@@ -195,7 +195,10 @@ impl FmuModel for HydraulicManipulator {
         }
         self.limit_excursion = [false; 3];
         self.pressure_saturated = [false; 3];
-        self.update_outputs(start_time, log);
+        let (alpha_m, tau) = motor_acceleration_and_link_torque(&self.params, &self.state);
+        self.alpha_m = alpha_m.into();
+        self.tau = tau.into();
+        self.report_edges(start_time, log);
         Ok(())
     }
 
@@ -219,8 +222,7 @@ impl FmuModel for HydraulicManipulator {
             )
         })?;
         // The held outputs must be finite too: a state can stay finite while θ̈m overflows.
-        let alpha_m = plant.alpha_m();
-        let tau = plant.tau();
+        let (alpha_m, tau) = motor_acceleration_and_link_torque(&self.params, &plant.state);
         if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
             return Err(format!(
                 "the motor accelerations or link torques became non-finite (theta_m = {:?}); the state stays at t = {time}",
@@ -228,7 +230,9 @@ impl FmuModel for HydraulicManipulator {
             ));
         }
         self.state = plant.state;
-        self.update_outputs(time + h, log);
+        self.alpha_m = alpha_m.into();
+        self.tau = tau.into();
+        self.report_edges(time + h, log);
         Ok(())
     }
 

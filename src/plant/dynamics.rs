@@ -37,8 +37,16 @@ pub fn motor_acceleration(p: &PlantParams, x: &PlantState) -> Vector3<f64> {
 
 /// T = M θ̈ + c + g with θ̈ = ng θ̈m: the link-side joint torques the actuators deliver, N m.
 pub fn link_torque(p: &PlantParams, x: &PlantState) -> Vector3<f64> {
+    motor_acceleration_and_link_torque(p, x).1
+}
+
+/// θ̈m and T from one evaluation of the arm (what an FMU reports after every step).
+pub fn motor_acceleration_and_link_torque(
+    p: &PlantParams,
+    x: &PlantState,
+) -> (Vector3<f64>, Vector3<f64>) {
     let (alpha_m, arm) = acceleration_and_arm(p, x);
-    arm.m * (alpha_m * p.actuator.ng) + arm.c + arm.g
+    (alpha_m, arm.m * (alpha_m * p.actuator.ng) + arm.c + arm.g)
 }
 
 /// ṖL = (4βe/Vt)(Kq xv − Dm ωm − Kt PL) for the command `u` (V).

@@ -22,7 +22,10 @@ pub use arm::{
     christoffel, coriolis, evaluate, gravity, gravity_hat, gravity_jacobian, mass_matrix,
     ArmDynamics,
 };
-pub use dynamics::{derivatives, equilibrium, link_torque, motor_acceleration, pressure_rate};
+pub use dynamics::{
+    derivatives, equilibrium, link_torque, motor_acceleration, motor_acceleration_and_link_torque,
+    pressure_rate,
+};
 pub use integrator::{integrate, rk4_step, substep_count};
 pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};
 pub use simulator::{Plant, PlantError, StepReport};
