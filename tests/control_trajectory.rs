@@ -22,8 +22,8 @@ fn septic_move_has_exact_derivatives_and_the_printed_peak_speeds() {
     // Rest to rest: at 0 and T everything but θ is zero, and θ hits start and goal exactly.
     for (t, theta) in [(0.0, mv.start), (mv.move_time, mv.goal), (3.5, mv.goal)] {
         let r = mv.at(t);
-        for i in 0..3 {
-            assert_eq!(r.theta[i], theta[i]);
+        for (i, want) in theta.iter().enumerate() {
+            assert_eq!(r.theta[i], *want);
             assert_eq!([r.omega[i], r.alpha[i], r.jerk[i]], [0.0; 3]);
         }
     }
