@@ -196,6 +196,7 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
         .collect();
 
     let mut table = String::new();
+    let mut lookup_arms = String::new();
     // (type enum, variant) -> its members' (value reference, array index)
     let mut variants: BTreeMap<(&str, String), Vec<Member>> = BTreeMap::new();
     let mut seen = BTreeMap::new();
@@ -279,6 +280,13 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
             variant_name(initial),
         )
         .expect("write to String");
+        writeln!(
+            lookup_arms,
+            "        (ValueType::{api}, {}) => {},",
+            v.value_reference,
+            seen.len() - 1
+        )
+        .expect("write to String");
         let (base, index) = split_name(&v.name);
         variants
             .entry((api, variant_name(&base)))
@@ -292,7 +300,12 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
          pub const MODEL_IDENTIFIER: &str = {:?};\n\
          pub const GUID: &str = {:?};\n\n\
          /// Every variable of the XML, in document order.\n\
-         pub static VARIABLES: &[Variable] = &[\n{table}];\n",
+         pub static VARIABLES: &[Variable] = &[\n{table}];\n\n\
+         /// The variable with this value reference of this type (a match, not a search: the\n\
+         /// layer looks one up for every value a caller gets or sets).\n\
+         pub fn lookup(value_type: ValueType, vr: u32) -> Option<&'static Variable> {{\n\
+         \x20   let index = match (value_type, vr) {{\n{lookup_arms}        _ => return None,\n    }};\n\
+         \x20   Some(&VARIABLES[index])\n}}\n",
         path.display(),
         md.co_simulation.model_identifier,
         md.guid

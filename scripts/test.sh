@@ -12,10 +12,13 @@ echo "[test] cargo fmt --check"
 cargo fmt --all --check
 echo "[test] cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
-echo "[test] cargo test"
-cargo test --workspace
+# Package before cargo test: tests/importer_fmi_crate.rs loads dist/*.fmu (and fails without).
 echo "[test] package the FMUs"
 "$PY" -m hydro_pismc.package --out dist
+echo "[test] cargo test"
+cargo test --workspace
+echo "[test] the SSP archive of the closed loop"
+"$PY" -m hydro_pismc.ssp --out dist/HydraulicPismc.ssp
 echo "[test] pytest tests/python"
 rc=0
 "$PY" -m pytest tests/python "$@" || rc=$?

@@ -164,7 +164,16 @@ def plant_reference_plot(fmu: str | Path, png: str | Path) -> dict:
 REFERENCE_RUNS: dict[str, Callable[[str | Path, str | Path], dict]] = {
     "HydraulicManipulator": plant_reference_plot,
     "PismcController": lambda fmu, png: _controller_reference_plot(fmu, png),
+    # The benchmark floor's pass-through FMUs (issue 5, hydro_pismc.pass_through).
+    "PassThroughPlant": lambda fmu, png: _pass_through_reference_plot(fmu, png),
+    "PassThroughController": lambda fmu, png: _pass_through_reference_plot(fmu, png),
 }
+
+
+def _pass_through_reference_plot(fmu: str | Path, png: str | Path) -> dict:
+    from .pass_through import pass_through_reference_plot
+
+    return pass_through_reference_plot(fmu, png)
 
 
 def _controller_reference_plot(fmu: str | Path, png: str | Path) -> dict:

@@ -6,7 +6,7 @@ use super::fmu_state::Snapshot;
 use super::logging::{Category, Logger};
 use super::model::FmuModel;
 use super::state_machine::{allowed, Call, FmiState};
-use super::variables::{find, Causality, ValueType, Variable};
+use super::variables::{Causality, ValueType, Variable};
 
 /// How a successful call ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -126,14 +126,38 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), Failure> {
         self.require(Call::ExitInitializationMode, "fmi2ExitInitializationMode")?;
-        let mut model = self.model.clone();
-        model
-            .initialize(self.start_time, &self.log)
+        let model = self
+            .initialized(&self.log)
             .map_err(|e| format!("fmi2ExitInitializationMode: {e}"))?;
         self.model = model;
         self.time = self.start_time;
         self.state = FmiState::StepComplete;
         Ok(())
+    }
+
+    /// The model initialized from the values set so far, on a copy. A parameter set whose
+    /// computed values (outputs, calculated parameters) are not all finite is refused: an
+    /// initialization that succeeds never hands out NaN or Inf.
+    fn initialized(&self, log: &Logger) -> Result<M, String> {
+        let mut model = self.model.clone();
+        model.initialize(self.start_time, log)?;
+        let computed = M::VARIABLES.iter().filter(|v| {
+            v.value_type == ValueType::Real
+                && matches!(
+                    v.causality,
+                    Causality::Output | Causality::CalculatedParameter
+                )
+        });
+        for v in computed {
+            let value = model.get_real(v.value_reference);
+            if !value.is_finite() {
+                return Err(format!(
+                    "{} would be {value} at the start (check the parameters)",
+                    v.name
+                ));
+            }
+        }
+        Ok(model)
     }
 
     pub fn terminate(&mut self) -> Result<(), Failure> {
@@ -158,7 +182,7 @@ impl<M: FmuModel> Instance<M> {
         vr: u32,
         function: &str,
     ) -> Result<&'static Variable, Failure> {
-        find(M::VARIABLES, value_type, vr).ok_or_else(|| {
+        M::lookup(value_type, vr).ok_or_else(|| {
             format!(
                 "{function}: unknown value reference {vr} (no {value_type:?} variable of {} has it)",
                 M::MODEL_IDENTIFIER
@@ -183,12 +207,9 @@ impl<M: FmuModel> Instance<M> {
         // compute from the values set so far (FMI 2.0 §3.2.3): compute them on a copy.
         let preview;
         let model = if self.state == FmiState::InitializationMode {
-            let mut m = self.model.clone();
-            m.initialize(self.start_time, &Logger::silent())
-                .map_err(|e| {
-                    format!("{function}: the initial values cannot be computed yet: {e}")
-                })?;
-            preview = m;
+            preview = self.initialized(&Logger::silent()).map_err(|e| {
+                format!("{function}: the initial values cannot be computed yet: {e}")
+            })?;
             &preview
         } else {
             &self.model

@@ -3,7 +3,7 @@
 //! implementation only moves values and does physics or control.
 
 use super::logging::Logger;
-use super::variables::Variable;
+use super::variables::{ValueType, Variable};
 use serde::{de::DeserializeOwned, Serialize};
 
 pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
@@ -11,6 +11,9 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     const MODEL_IDENTIFIER: &'static str;
     const GUID: &'static str;
     const VARIABLES: &'static [Variable];
+
+    /// The variable of a (type, value reference): the generated `lookup` of `<Model>_variables.rs`.
+    fn lookup(value_type: ValueType, vr: u32) -> Option<&'static Variable>;
 
     /// A fresh model; the layer then writes every XML start value through the setters.
     fn new() -> Self;

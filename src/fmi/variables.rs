@@ -90,14 +90,3 @@ impl Variable {
         Ok(())
     }
 }
-
-/// Finds a variable by (type, value reference) in a generated table.
-pub fn find(
-    table: &'static [Variable],
-    value_type: ValueType,
-    vr: u32,
-) -> Option<&'static Variable> {
-    table
-        .iter()
-        .find(|v| v.value_type == value_type && v.value_reference == vr)
-}

@@ -26,7 +26,7 @@ const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::THETA0_
 const _: () = assert!(vars::LIMITEXCURSION_LEN == 3 && vars::PRESSURESATURATED_LEN == 3);
 
 fn name_of(vr: u32) -> &'static str {
-    super::real_name(vars::VARIABLES, vr)
+    vars::lookup(crate::fmi::variables::ValueType::Real, vr).map_or("", |v| v.name)
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -98,6 +98,13 @@ impl FmuModel for HydraulicManipulator {
     const MODEL_IDENTIFIER: &'static str = vars::MODEL_IDENTIFIER;
     const GUID: &'static str = vars::GUID;
     const VARIABLES: &'static [crate::fmi::variables::Variable] = vars::VARIABLES;
+
+    fn lookup(
+        value_type: crate::fmi::variables::ValueType,
+        vr: u32,
+    ) -> Option<&'static crate::fmi::variables::Variable> {
+        vars::lookup(value_type, vr)
+    }
 
     fn new() -> Self {
         let params = PlantParams::default();
@@ -215,12 +222,15 @@ impl FmuModel for HydraulicManipulator {
 
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), String> {
         let mut plant = self.plant();
-        plant.step(h, self.max_step).map_err(|e| {
-            format!(
-                "{e}: the state stays at t = {time}; inputs u = {:?} V",
-                self.u
-            )
-        })?;
+        let alpha_m = Vector3::from(self.alpha_m);
+        plant
+            .step_knowing(h, self.max_step, Some(alpha_m))
+            .map_err(|e| {
+                format!(
+                    "{e}: the state stays at t = {time}; inputs u = {:?} V",
+                    self.u
+                )
+            })?;
         // The held outputs must be finite too: a state can stay finite while θ̈m overflows.
         let (alpha_m, tau) = motor_acceleration_and_link_torque(&self.params, &plant.state);
         if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {

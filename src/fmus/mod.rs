@@ -37,13 +37,8 @@ macro_rules! PHYSICAL_PARAMETERS {
     };
 }
 
-/// The XML name of a Real value reference in a generated table.
-fn real_name(table: &'static [crate::fmi::variables::Variable], vr: u32) -> &'static str {
-    crate::fmi::variables::find(table, crate::fmi::variables::ValueType::Real, vr)
-        .map_or("", |v| v.name)
-}
-
 pub mod hydraulic_manipulator;
+pub mod pass_through;
 pub mod pismc_controller;
 
 pub use hydraulic_manipulator::HydraulicManipulator;

@@ -89,7 +89,7 @@ pub struct PismcController {
 }
 
 fn name_of(vr: u32) -> &'static str {
-    super::real_name(vars::VARIABLES, vr)
+    vars::lookup(crate::fmi::variables::ValueType::Real, vr).map_or("", |v| v.name)
 }
 
 impl PismcController {
@@ -232,6 +232,13 @@ impl FmuModel for PismcController {
     const GUID: &'static str = vars::GUID;
     const VARIABLES: &'static [crate::fmi::variables::Variable] = vars::VARIABLES;
 
+    fn lookup(
+        value_type: crate::fmi::variables::ValueType,
+        vr: u32,
+    ) -> Option<&'static crate::fmi::variables::Variable> {
+        vars::lookup(value_type, vr)
+    }
+
     fn new() -> Self {
         PismcController {
             params: PlantParams::default(),
@@ -269,7 +276,7 @@ impl FmuModel for PismcController {
         let Some(var) = Real::from_value_reference(vr) else {
             return f64::NAN;
         };
-        let cert = self.design.map(|d| d.certificate);
+        let cert = self.design.as_ref().map(|d| d.certificate);
         match var {
             Real::ThetaM(i) => self.theta_m[i],
             Real::OmegaM(i) => self.omega_m[i],

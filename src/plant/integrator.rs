@@ -12,6 +12,16 @@ pub fn rk4_step<const N: usize>(
     dt: f64,
 ) -> SVector<f64, N> {
     let k1 = f(x);
+    rk4_step_from(f, x, k1, dt)
+}
+
+/// One RK4 step whose first slope k1 = f(x) the caller already has.
+pub fn rk4_step_from<const N: usize>(
+    mut f: impl FnMut(&SVector<f64, N>) -> SVector<f64, N>,
+    x: &SVector<f64, N>,
+    k1: SVector<f64, N>,
+    dt: f64,
+) -> SVector<f64, N> {
     let k2 = f(&(x + k1 * (0.5 * dt)));
     let k3 = f(&(x + k2 * (0.5 * dt)));
     let k4 = f(&(x + k3 * dt));
@@ -40,16 +50,31 @@ pub fn substep_count(h: f64, max_step: f64) -> usize {
 /// Equal sub-steps (rather than max_step-sized ones plus a remainder) land on t + h with no
 /// sliver step. Returns the final state and n.
 pub fn integrate<const N: usize>(
+    f: impl FnMut(&SVector<f64, N>) -> SVector<f64, N>,
+    x: &SVector<f64, N>,
+    h: f64,
+    max_step: f64,
+) -> (SVector<f64, N>, usize) {
+    integrate_from(f, x, None, h, max_step)
+}
+
+/// [`integrate`] with the first slope f(x) supplied when the caller already computed it.
+pub fn integrate_from<const N: usize>(
     mut f: impl FnMut(&SVector<f64, N>) -> SVector<f64, N>,
     x: &SVector<f64, N>,
+    first_slope: Option<SVector<f64, N>>,
     h: f64,
     max_step: f64,
 ) -> (SVector<f64, N>, usize) {
     let n = substep_count(h, max_step);
     let dt = h / n as f64;
     let mut y = *x;
+    let mut k1 = first_slope;
     for _ in 0..n {
-        y = rk4_step(&mut f, &y, dt);
+        y = match k1.take() {
+            Some(k1) => rk4_step_from(&mut f, &y, k1, dt),
+            None => rk4_step(&mut f, &y, dt),
+        };
     }
     (y, n)
 }

@@ -5,8 +5,8 @@ use core::fmt;
 use nalgebra::Vector3;
 
 use super::actuator::{pressure_saturated, spool_displacement};
-use super::dynamics::{derivatives, equilibrium, link_torque, motor_acceleration};
-use super::integrator::{integrate, substep_count};
+use super::dynamics::{derivatives, equilibrium, link_torque, motor_acceleration, pressure_rate};
+use super::integrator::{integrate_from, substep_count};
 use super::params::{JointLimits, PlantParams};
 use super::state::PlantState;
 
@@ -83,6 +83,17 @@ impl Plant {
     ///
     /// On error the state is left as it was, so a caller can retry or stop cleanly.
     pub fn step(&mut self, h: f64, max_step: f64) -> Result<StepReport, PlantError> {
+        self.step_knowing(h, max_step, None)
+    }
+
+    /// [`Plant::step`] when θ̈m at the current state is already known (an FMU holds it as an
+    /// output): the first RK4 slope then needs no arm evaluation. The result is the same bits.
+    pub fn step_knowing(
+        &mut self,
+        h: f64,
+        max_step: f64,
+        alpha_m: Option<Vector3<f64>>,
+    ) -> Result<StepReport, PlantError> {
         let valid = h.is_finite()
             && h >= 0.0
             && max_step.is_finite()
@@ -99,7 +110,15 @@ impl Plant {
             let f = |v: &nalgebra::SVector<f64, 9>| {
                 derivatives(&p, &PlantState::from_vector(v), &u).to_vector()
             };
-            let (v, _) = integrate(f, &self.state.to_vector(), h, max_step);
+            let first_slope = alpha_m.map(|alpha_m| {
+                PlantState {
+                    theta_m: self.state.omega_m,
+                    omega_m: alpha_m,
+                    p_l: pressure_rate(&p, &self.state, &u),
+                }
+                .to_vector()
+            });
+            let (v, _) = integrate_from(f, &self.state.to_vector(), first_slope, h, max_step);
             PlantState::from_vector(&v)
         };
         if !next.is_finite() {

@@ -1,0 +1,302 @@
+//! One FMI 2.0 Co-Simulation FMU loaded through its C ABI: the archive unzipped (or a directory
+//! used as it is), the binary opened with libloading (fmi-sys's `Fmi2Binding`), instances made and
+//! driven through the raw fmi2* functions.
+
+use std::ffi::CString;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+
+use fmi_sys::fmi2::{self as c, Fmi2Binding};
+
+use crate::model_description::{ModelDescription, ValueType};
+
+/// A directory holding an extracted FMU; removed on drop when the runner made it.
+struct Extracted {
+    dir: PathBuf,
+    owned: bool,
+}
+
+impl Drop for Extracted {
+    fn drop(&mut self) {
+        if self.owned {
+            let _ = std::fs::remove_dir_all(&self.dir);
+        }
+    }
+}
+
+/// A loaded FMU binary (many instances may share it).
+pub struct Fmu {
+    pub md: ModelDescription,
+    binding: Fmi2Binding,
+    resource_uri: CString,
+    // Declared last: the library is unloaded (binding dropped) before the files go.
+    _dir: Extracted,
+}
+
+static EXTRACTIONS: AtomicUsize = AtomicUsize::new(0);
+
+fn extract(archive: &Path) -> Result<PathBuf, String> {
+    let n = EXTRACTIONS.fetch_add(1, Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("hydro-pismc-run-{}-{n}", std::process::id()));
+    let file = std::fs::File::open(archive).map_err(|e| format!("{}: {e}", archive.display()))?;
+    let mut zip =
+        zip::ZipArchive::new(file).map_err(|e| format!("{}: not a zip: {e}", archive.display()))?;
+    zip.extract(&dir)
+        .map_err(|e| format!("{}: cannot extract: {e}", archive.display()))?;
+    Ok(dir)
+}
+
+impl Fmu {
+    /// `path` is an .fmu archive (unzipped into a temporary directory, removed on drop) or an
+    /// already extracted directory (used in place).
+    pub fn load(path: &Path) -> Result<Arc<Fmu>, String> {
+        let dir = if path.is_dir() {
+            Extracted {
+                dir: path.to_path_buf(),
+                owned: false,
+            }
+        } else {
+            Extracted {
+                dir: extract(path)?,
+                owned: true,
+            }
+        };
+        let xml = dir.dir.join("modelDescription.xml");
+        let text = std::fs::read_to_string(&xml).map_err(|e| format!("{}: {e}", xml.display()))?;
+        let md = ModelDescription::parse(&text)?;
+        let so = dir
+            .dir
+            .join("binaries/linux64")
+            .join(format!("{}.so", md.model_identifier));
+        // SAFETY: loading an FMU binary runs its initialisers; that is what an importer does.
+        let binding = unsafe { Fmi2Binding::new(&so) }
+            .map_err(|e| format!("{}: cannot load: {e}", so.display()))?;
+        for (name, missing) in [
+            ("fmi2Instantiate", binding.fmi2Instantiate.is_err()),
+            ("fmi2DoStep", binding.fmi2DoStep.is_err()),
+            ("fmi2GetReal", binding.fmi2GetReal.is_err()),
+            ("fmi2SetReal", binding.fmi2SetReal.is_err()),
+        ] {
+            if missing {
+                return Err(format!("{}: does not export {name}", so.display()));
+            }
+        }
+        let abs = std::fs::canonicalize(dir.dir.join("resources"))
+            .unwrap_or_else(|_| dir.dir.join("resources"));
+        let resource_uri = CString::new(format!("file://{}", abs.display()))
+            .map_err(|_| "resource path contains NUL".to_string())?;
+        Ok(Arc::new(Fmu {
+            md,
+            binding,
+            resource_uri,
+            _dir: dir,
+        }))
+    }
+}
+
+/// Messages from the FMU arrive through fmi-sys's C shim (it formats the printf message) into the
+/// `log` crate; this prints warnings and errors to stderr.
+struct StderrLog;
+
+impl log::Log for StderrLog {
+    fn enabled(&self, m: &log::Metadata) -> bool {
+        m.level() <= log::Level::Warn
+    }
+    fn log(&self, r: &log::Record) {
+        if self.enabled(r.metadata()) {
+            eprintln!("[{}] {}: {}", r.target(), r.level(), r.args());
+        }
+    }
+    fn flush(&self) {}
+}
+
+static LOGGER: StderrLog = StderrLog;
+
+pub fn install_logger() {
+    if log::set_logger(&LOGGER).is_ok() {
+        log::set_max_level(log::LevelFilter::Warn);
+    }
+}
+
+/// One instance of an FMU.
+pub struct Instance {
+    fmu: Arc<Fmu>,
+    comp: c::fmi2Component,
+    name: String,
+    // fmi2Instantiate keeps a pointer to the callbacks: they live as long as the instance.
+    _callbacks: Box<c::fmi2CallbackFunctions>,
+}
+
+fn check(status: c::fmi2Status, what: &str, name: &str) -> Result<(), String> {
+    if status == c::fmi2Status_fmi2OK || status == c::fmi2Status_fmi2Warning {
+        Ok(())
+    } else {
+        Err(format!("{name}: {what} returned status {status}"))
+    }
+}
+
+impl Instance {
+    pub fn new(fmu: &Arc<Fmu>, name: &str) -> Result<Instance, String> {
+        let callbacks = Box::new(c::fmi2CallbackFunctions {
+            logger: Some(fmi_sys::fmi2::logger::callback_logger_handler),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        });
+        let cname = CString::new(name).map_err(|_| "instance name contains NUL")?;
+        let guid = CString::new(fmu.md.guid.as_str()).map_err(|_| "GUID contains NUL")?;
+        // SAFETY: every pointer is valid for the call; the callbacks outlive the instance.
+        let comp = unsafe {
+            fmu.binding.fmi2Instantiate(
+                cname.as_ptr(),
+                c::fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                fmu.resource_uri.as_ptr(),
+                &*callbacks,
+                0,
+                0,
+            )
+        };
+        if comp.is_null() {
+            return Err(format!(
+                "{name}: fmi2Instantiate of {} returned NULL",
+                fmu.md.model_identifier
+            ));
+        }
+        Ok(Instance {
+            fmu: Arc::clone(fmu),
+            comp,
+            name: name.to_string(),
+            _callbacks: callbacks,
+        })
+    }
+
+    /// Value references of the named variables (all of type Real).
+    pub fn real_vrs(&self, names: &[String]) -> Result<Vec<u32>, String> {
+        names
+            .iter()
+            .map(|n| {
+                let v = self.fmu.md.variable(n)?;
+                if v.value_type != ValueType::Real {
+                    return Err(format!("{n} is not a Real"));
+                }
+                Ok(v.value_reference)
+            })
+            .collect()
+    }
+
+    /// Sets a variable by name from its text (Real, Integer/Enumeration or Boolean).
+    pub fn set_by_name(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let v = self.fmu.md.variable(name)?.clone();
+        if !matches!(v.causality.as_str(), "parameter" | "input") {
+            return Err(format!(
+                "{}: {name} is a {} variable, not a parameter or an input",
+                self.fmu.md.model_identifier, v.causality
+            ));
+        }
+        let bad = |e: &dyn std::fmt::Display| format!("{name} = {value:?}: {e}");
+        let vr = [v.value_reference];
+        let b = &self.fmu.binding;
+        // SAFETY: one value reference and one value, valid for the call.
+        let status = unsafe {
+            match v.value_type {
+                ValueType::Real => {
+                    let x: f64 = value.parse().map_err(|e| bad(&e))?;
+                    b.fmi2SetReal(self.comp, vr.as_ptr(), 1, &x)
+                }
+                ValueType::Integer => {
+                    let x: i32 = value.parse().map_err(|e| bad(&e))?;
+                    b.fmi2SetInteger(self.comp, vr.as_ptr(), 1, &x)
+                }
+                ValueType::Boolean => {
+                    let x: c::fmi2Boolean = match value {
+                        "true" | "1" => 1,
+                        "false" | "0" => 0,
+                        _ => return Err(bad(&"not a Boolean (true/false/1/0)")),
+                    };
+                    b.fmi2SetBoolean(self.comp, vr.as_ptr(), 1, &x)
+                }
+                ValueType::String => {
+                    let s = CString::new(value).map_err(|e| bad(&e))?;
+                    let p = s.as_ptr();
+                    b.fmi2SetString(self.comp, vr.as_ptr(), 1, &p)
+                }
+            }
+        };
+        check(status, &format!("fmi2Set {name} = {value}"), &self.name)
+    }
+
+    pub fn get_real_by_name(&self, name: &str) -> Result<f64, String> {
+        let vr = self.real_vrs(&[name.to_string()])?;
+        let mut x = [0.0];
+        self.get_reals(&vr, &mut x)?;
+        Ok(x[0])
+    }
+
+    /// setupExperiment(start, no tolerance, no stop), enter and exit initialization mode.
+    pub fn initialize(&mut self, start_time: f64) -> Result<(), String> {
+        let b = &self.fmu.binding;
+        // SAFETY: a live instance.
+        unsafe {
+            check(
+                b.fmi2SetupExperiment(self.comp, 0, 0.0, start_time, 0, 0.0),
+                "fmi2SetupExperiment",
+                &self.name,
+            )?;
+            check(
+                b.fmi2EnterInitializationMode(self.comp),
+                "fmi2EnterInitializationMode",
+                &self.name,
+            )?;
+            check(
+                b.fmi2ExitInitializationMode(self.comp),
+                "fmi2ExitInitializationMode",
+                &self.name,
+            )
+        }
+    }
+
+    #[inline]
+    pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+        debug_assert_eq!(vrs.len(), values.len());
+        // SAFETY: both slices have vrs.len() elements.
+        let s = unsafe {
+            self.fmu
+                .binding
+                .fmi2GetReal(self.comp, vrs.as_ptr(), vrs.len(), values.as_mut_ptr())
+        };
+        check(s, "fmi2GetReal", &self.name)
+    }
+
+    #[inline]
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        debug_assert_eq!(vrs.len(), values.len());
+        // SAFETY: both slices have vrs.len() elements.
+        let s = unsafe {
+            self.fmu
+                .binding
+                .fmi2SetReal(self.comp, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
+        check(s, "fmi2SetReal", &self.name)
+    }
+
+    #[inline]
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        // SAFETY: a live instance.
+        let s = unsafe { self.fmu.binding.fmi2DoStep(self.comp, t, h, 1) };
+        if s == c::fmi2Status_fmi2OK {
+            return Ok(()); // the hot path: no message is formatted
+        }
+        check(s, &format!("fmi2DoStep(t = {t}, h = {h})"), &self.name)
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        // fmi2FreeInstance is allowed in every state (an instance in the error state refuses
+        // fmi2Terminate). SAFETY: the instance is live and freed once.
+        unsafe { self.fmu.binding.fmi2FreeInstance(self.comp) }
+    }
+}
