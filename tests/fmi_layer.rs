@@ -275,3 +275,60 @@ fn instances_on_threads_match_sequential_runs() {
     });
     assert_eq!(sequential, threaded);
 }
+
+#[test]
+fn controller_instances_on_threads_match_sequential_runs() {
+    type C = PismcController;
+    let cvr = |name: &str| {
+        C::VARIABLES
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("no variable {name}"))
+            .value_reference
+    };
+    let inputs: Vec<u32> = ["theta_m[1]", "theta_m[2]", "theta_m[3]", "omega_m[1]"]
+        .iter()
+        .map(|n| cvr(n))
+        .collect();
+    let run = |k: usize| {
+        let mut i = Instance::<C>::new(Logger::silent());
+        i.set_reals(&[cvr("nominal_payload")], &[k as f64]).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        for n in 0..3000 {
+            let t = i.time();
+            let x = (n as f64 * 1e-3 + k as f64).sin();
+            i.set_reals(&inputs, &[x, -x, 0.5 * x, 3.0 * x]).unwrap();
+            i.do_step(t, 1e-4).unwrap();
+        }
+        i.snapshot("test").unwrap().encode().unwrap()
+    };
+    let sequential: Vec<Vec<u8>> = (0..8).map(run).collect();
+    let threaded: Vec<Vec<u8>> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..8).map(|k| s.spawn(move || run(k))).collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    assert_eq!(sequential.len(), 8);
+    assert_eq!(sequential, threaded);
+}
+
+#[test]
+fn an_initialization_whose_outputs_are_not_finite_is_refused() {
+    // Found by the conformance suite (tests/conformance/misuse.py): theta0 = 1e200 rad keeps the
+    // equilibrium state finite, but the held accelerations and torques are NaN. Initialization
+    // used to succeed and hand out NaN; it is refused (and previewing it too) and the instance
+    // stays in initialization mode, where the parameter can be corrected.
+    let mut i = Instance::<P>::new(Logger::silent());
+    i.set_reals(&[vr("theta0[1]")], &[1e200]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    let mut out = [0.0];
+    let err = i.get_reals(&[vr("tau[1]")], &mut out).unwrap_err();
+    assert!(err.contains("cannot be computed"), "{err}");
+    let err = i.exit_initialization_mode().unwrap_err();
+    assert!(err.contains("at the start"), "{err}");
+    assert_eq!(i.state(), FmiState::InitializationMode);
+    i.set_reals(&[vr("theta0[1]")], &[0.5]).unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.get_reals(&[vr("tau[1]")], &mut out).unwrap();
+    assert!(out[0].is_finite());
+}

@@ -5,7 +5,7 @@ use super::nominal::{flow_gain_at, JerkModel};
 use super::pismc::PismcDesign;
 use super::trajectory::SepticMove;
 use crate::plant::PlantParams;
-use nalgebra::{DMatrix, Matrix3};
+use nalgebra::{DMatrix, Matrix3, SymmetricEigen};
 use serde::{Deserialize, Serialize};
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -23,11 +23,22 @@ pub const PAYLOADS: [f64; 6] = [0.0, 2.0, 4.0, 6.0, 8.0, 10.0];
 pub const POSES: usize = 41;
 pub const PL_RATIOS: [f64; 3] = [-0.4, 0.0, 0.4];
 
-fn spectral_norm(m: DMatrix<f64>) -> f64 {
-    m.singular_values().max()
+/// Iteration cap for the SVD and eigen solvers: a non-finite matrix must fail, not spin.
+const MAX_ITERATIONS: usize = 1000;
+
+fn spectral_norm(m: DMatrix<f64>) -> Option<f64> {
+    if !m.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    Some(
+        m.try_svd(false, false, f64::EPSILON, MAX_ITERATIONS)?
+            .singular_values
+            .max(),
+    )
 }
 
-/// Samples §7.3's grid around the design's nominal model. `None` if a sample is singular.
+/// Samples §7.3's grid around the design's nominal model. `None` if a sample is singular or
+/// not finite (a parameter set can overflow the model).
 pub fn certify(p: &PlantParams, design: &PismcDesign, mv: &SepticMove) -> Option<Certificate> {
     let c = Matrix3::from_diagonal(&design.c);
     let mut alpha: f64 = 0.0;
@@ -40,22 +51,23 @@ pub fn certify(p: &PlantParams, design: &PismcDesign, mv: &SepticMove) -> Option
                 let sample = JerkModel::at(p, payload, &pose, flow_gain_at(p, ratio))?;
                 // B̄⁺ (A − Ā) = B₃⁻¹ (A₃ − Ā₃): only the θ⃛m rows differ.
                 let e = design.b3_inv * (sample.a3 - design.nominal.a3);
-                alpha = alpha.max(spectral_norm(DMatrix::from_iterator(
-                    3,
-                    9,
-                    e.iter().copied(),
-                )));
+                let e = DMatrix::from_iterator(3, 9, e.iter().copied());
+                alpha = alpha.max(spectral_norm(e)?);
                 let gain = c * sample.b3 * design.cb_inv;
                 let sym = (gain + gain.transpose()) * 0.5;
-                let lambda_min = sym.symmetric_eigenvalues().min();
+                if !sym.iter().all(|v| v.is_finite()) {
+                    return None;
+                }
+                let lambda_min = SymmetricEigen::try_new(sym, f64::EPSILON, MAX_ITERATIONS)?
+                    .eigenvalues
+                    .min();
                 beta_s = beta_s.max(1.0 - lambda_min);
             }
         }
     }
-    let norm = |m: DMatrix<f64>| spectral_norm(m);
-    let cb = norm(DMatrix::from_iterator(3, 3, design.cb.iter().copied()));
+    let cb = spectral_norm(DMatrix::from_iterator(3, 3, design.cb.iter().copied()))?;
     let cbk_m = design.cb * design.k;
-    let cbk = norm(DMatrix::from_iterator(3, 9, cbk_m.iter().copied()));
+    let cbk = spectral_norm(DMatrix::from_iterator(3, 9, cbk_m.iter().copied()))?;
     let margin = 1.0 - beta_s;
     Some(Certificate {
         alpha,

@@ -33,7 +33,7 @@ pub fn flow_gain_at(p: &PlantParams, pl_ratio: f64) -> f64 {
 }
 
 impl JerkModel {
-    /// A₃, B₃ at link pose θ, payload mp and flow gain Kq (§7.1).
+    /// A₃, B₃ at link pose θ, payload mp and flow gain Kq (§7.1); `None` if singular or not finite.
     pub fn at(p: &PlantParams, payload: f64, theta: &Vector3<f64>, kq: f64) -> Option<Self> {
         let act = &p.actuator;
         let ng = act.ng;
@@ -59,10 +59,17 @@ impl JerkModel {
             }
         }
         let s_inv = s.try_inverse()?;
-        Some(JerkModel {
+        let model = JerkModel {
             a3: s_inv * rows,
             b3: s_inv * third.b,
-        })
+        };
+        // Extreme parameters can overflow; a non-finite model is no model.
+        let finite = model
+            .a3
+            .iter()
+            .chain(model.b3.iter())
+            .all(|v| v.is_finite());
+        finite.then_some(model)
     }
 
     /// The full Ā (9×9) and B̄ (9×3): integrator chains plus the θ⃛m rows.

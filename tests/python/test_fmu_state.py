@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import ctypes
 import json
+import math
 import struct
 import subprocess
 import sys
@@ -12,7 +13,7 @@ import textwrap
 import zlib
 
 import pytest
-from conftest import LOADED, OUTPUTS, REPO, bits, run_steps
+from conftest import LOADED, OUTPUTS, PLANT_FMU, REPO, Messages, bits, run_steps
 from fmpy.fmi1 import FMICallException
 
 N1, N2 = 700, 900  # steps before and after the snapshot
@@ -141,6 +142,8 @@ def _damaged(blob: bytes) -> dict[str, bytes]:
         "flipped checksum": flip(blob, len(blob) - 1),
         # Checksum recomputed: the layer's own checks must still refuse these.
         "future version, valid crc": _recrc(blob[:8] + struct.pack("<I", 99) + blob[12:]),
+        # Only the version check can refuse this one: everything else is intact.
+        "older version, valid crc": _recrc(blob[:8] + struct.pack("<I", struct.unpack_from("<I", blob, 8)[0] - 1) + blob[12:]),
         "foreign guid, valid crc": _recrc(flip(blob, guid_at + 3)),
         "payload length lie, valid crc": _recrc(
             blob[: guid_at + blob[12] + 0] + struct.pack("<Q", 5) + blob[guid_at + blob[12] + 8 :]
@@ -211,3 +214,139 @@ def test_a_real_foreign_blob_is_refused(make_plant, tmp_path):
         plant.deserialize(foreign)
     assert any("another model" in t or "GUID" in t for t in messages.texts(status=3)), messages
     assert [bits(r) for r in run_steps(plant, 0, 50)] == [bits(r) for r in run_steps(twin, 0, 50)]
+
+
+# -- the controller, and the closed-loop pair --------------------------------------------------
+
+CONTROLLER = REPO / "dist" / "PismcController.fmu"
+PLANT_STATE = [f"{b}[{i}]" for b in ("theta_m", "omega_m", "alpha_m") for i in (1, 2, 3)]
+CONTROLLER_OUTPUTS = [f"{b}[{i}]" for b in ("u", "sigma", "theta_d", "e") for i in (1, 2, 3)]
+
+PAIR_CHILD = textwrap.dedent(
+    """
+    import json, math, struct, sys
+    sys.path.insert(0, {python!r})
+    from hydro_pismc.fmu import Fmu
+    PLANT_STATE = {plant_state!r}
+    OUTPUTS = {outputs!r}
+    CONTROLLER_OUTPUTS = {controller_outputs!r}
+    H = 1e-4
+    bits = lambda values: [struct.pack("<d", float(v)).hex() for v in values]
+    what, mode, path, n1, n2 = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4]), int(sys.argv[5])
+
+    def loop(plant, ctrl, k0, n):
+        rows = []
+        for k in range(k0, k0 + n):
+            t = k * H
+            if plant is None:  # the controller alone, on a synthetic measurement
+                x = [0.2 * math.sin(3 * t + i) for i in range(9)]
+            else:
+                x = plant.get(*PLANT_STATE)
+            ctrl.set(dict(zip(PLANT_STATE, x)))
+            ctrl.step(H, t)
+            row = ctrl.get(*CONTROLLER_OUTPUTS)
+            if plant is not None:
+                plant.set({{"u[1]": row[0], "u[2]": row[1], "u[3]": row[2]}})
+                plant.step(H, t)
+                row += plant.get(*OUTPUTS)
+            rows.append(bits(row))
+        return rows
+
+    with Fmu({plant!r}, instance_name="plant") as plant, Fmu({controller!r}, instance_name="ctl") as ctrl:
+        plant = plant if what == "pair" else None
+        if mode == "restore":
+            blobs = json.load(open(path))
+            ctrl.deserialize(bytes.fromhex(blobs["controller"]))
+            ctrl.time = n1 * H
+            if plant is not None:
+                plant.deserialize(bytes.fromhex(blobs["plant"]))
+                plant.time = n1 * H
+            print(json.dumps(loop(plant, ctrl, n1, n2)))
+        else:
+            if plant is not None:
+                plant.initialize({{"payload": 10.0}})
+            ctrl.initialize()
+            if mode == "save":
+                loop(plant, ctrl, 0, n1)
+                blobs = {{"controller": ctrl.serialize().hex()}}
+                if plant is not None:
+                    blobs["plant"] = plant.serialize().hex()
+                json.dump(blobs, open(path, "w"))
+            else:
+                print(json.dumps(loop(plant, ctrl, 0, n1 + n2)[n1:]))
+    """
+)
+
+
+@pytest.mark.parametrize("what", ["controller", "pair"])
+def test_controller_and_closed_loop_restore_in_another_process(plant_dir, tmp_path, what):
+    """Serialize mid-run (the controller alone, or the plant and the controller of a closed loop)
+    in one process, restore in a fresh one, continue: bit-identical to the uninterrupted run."""
+    if not CONTROLLER.is_file():
+        pytest.fail(f"{CONTROLLER} does not exist: package the FMUs first")
+    script = tmp_path / "child.py"
+    script.write_text(
+        PAIR_CHILD.format(
+            python=str(REPO / "python"),
+            plant_state=PLANT_STATE,
+            outputs=OUTPUTS,
+            controller_outputs=CONTROLLER_OUTPUTS,
+            plant=str(plant_dir),
+            controller=str(CONTROLLER),
+        )
+    )
+    blobs = tmp_path / "blobs.json"
+
+    def child(mode):
+        proc = subprocess.run(
+            [sys.executable, str(script), what, mode, str(blobs), str(N1), str(N2)], capture_output=True, text=True, timeout=300
+        )
+        assert proc.returncode == 0, proc.stderr
+        return proc.stdout
+
+    child("save")
+    restored = json.loads(child("restore"))
+    uninterrupted = json.loads(child("straight"))
+    assert len(restored) == N2
+    assert restored == uninterrupted
+
+
+def test_damaged_controller_blobs_are_refused_and_the_instance_keeps_working(tmp_path):
+    """The controller refuses every damaged blob (bit flips, truncation, an older or future
+    format version with a valid checksum, a foreign GUID) and the plant's blob, with fmi2Error
+    and a message, and continues exactly like an undisturbed twin."""
+    if not CONTROLLER.is_file():
+        pytest.fail(f"{CONTROLLER} does not exist: package the FMUs first")
+    from hydro_pismc.fmu import Fmu
+
+    def drive(ctl, k0, n):
+        rows = []
+        for k in range(k0, k0 + n):
+            ctl.set({"theta_m[2]": 0.3 * math.sin(7e-4 * k), "omega_m[1]": 0.1})
+            ctl.step(1e-4, k * 1e-4)
+            rows.append(bits(ctl.get(*CONTROLLER_OUTPUTS)))
+        return rows
+
+    messages = Messages()
+    with Fmu(CONTROLLER, instance_name="ctl", logger=messages) as ctl, Fmu(CONTROLLER, instance_name="twin", logger=lambda *a: None) as twin, Fmu(
+        PLANT_FMU, instance_name="plant", logger=lambda *a: None
+    ) as plant:
+        ctl.initialize()
+        twin.initialize()
+        plant.initialize()
+        drive(ctl, 0, 200)
+        drive(twin, 0, 200)
+        blob = ctl.serialize()
+        cases = _damaged(blob)
+        cases["the plant's blob"] = plant.serialize()
+        for what, bad in cases.items():
+            before = len(messages.texts(status=3))
+            with pytest.raises(FMICallException):
+                ctl.deserialize(bad)
+            new = messages.texts(status=3)[before:]
+            assert new and "fmi2DeSerializeFMUstate" in new[-1], what
+            if "version, valid crc" in what:
+                assert any("version" in t for t in new), (what, new)
+            if what == "the plant's blob":
+                assert any("another model" in t for t in new), new
+        assert drive(ctl, 200, 100) == drive(twin, 200, 100)

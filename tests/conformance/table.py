@@ -1,0 +1,139 @@
+"""The FMI 2.0 co-simulation state machine, written once from the standard (FMI 2.0.4, §4.2.4,
+"State Machine of Calling Sequence from Master to Slave", the table of which function may be
+called in which state), and what this project's FMUs answer in each cell.
+
+It is written from the standard, not from src/fmi/state_machine.rs: the conformance matrix
+compares the FMU against this table, so a disagreement shows up as a failing cell.
+
+States of the standard: startAndEnd, instantiated, initializationMode, stepComplete,
+stepInProgress, stepFailed, stepCanceled, terminated, error, fatal. A synchronous FMU that never
+returns fmi2Discard or fmi2Pending (ours) never enters stepInProgress, stepFailed or
+stepCanceled, and it never returns fmi2Fatal; those columns are kept for completeness.
+"""
+
+from __future__ import annotations
+
+START_END = "startAndEnd"
+INSTANTIATED = "instantiated"
+INIT = "initializationMode"
+STEP_COMPLETE = "stepComplete"
+STEP_IN_PROGRESS = "stepInProgress"
+STEP_FAILED = "stepFailed"
+STEP_CANCELED = "stepCanceled"
+TERMINATED = "terminated"
+ERROR = "error"
+FATAL = "fatal"
+
+ALL = (START_END, INSTANTIATED, INIT, STEP_COMPLETE, STEP_IN_PROGRESS, STEP_FAILED, STEP_CANCELED, TERMINATED, ERROR, FATAL)
+# The states this FMU can be driven into.
+REACHABLE = (INSTANTIATED, INIT, STEP_COMPLETE, TERMINATED, ERROR)
+
+_ANY_INSTANCE = {INSTANTIATED, INIT, STEP_COMPLETE, STEP_IN_PROGRESS, STEP_FAILED, STEP_CANCELED, TERMINATED, ERROR}
+_FREE = _ANY_INSTANCE - {STEP_IN_PROGRESS}  # fmi2FreeInstance, fmi2Reset and the FMU-state row
+# fmi2GetXXX: initializationMode (note 2), stepComplete, stepFailed (8), stepCanceled (7),
+# terminated, error (7): "always, but the values are for debugging only" in the noted columns.
+_GET = {INIT, STEP_COMPLETE, STEP_FAILED, STEP_CANCELED, TERMINATED, ERROR}
+# fmi2SetXXX: instantiated (1), initializationMode (3), stepComplete (6); the notes restrict which
+# variables (see SETTABLE below).
+_SET = {INSTANTIATED, INIT, STEP_COMPLETE}
+_STATUS = {STEP_COMPLETE, STEP_IN_PROGRESS, STEP_FAILED, TERMINATED}
+
+# function -> states in which the standard allows the call.
+ALLOWED: dict[str, frozenset] = {
+    "fmi2GetTypesPlatform": frozenset(ALL),
+    "fmi2GetVersion": frozenset(ALL),
+    "fmi2SetDebugLogging": frozenset(_ANY_INSTANCE),
+    "fmi2Instantiate": frozenset({START_END}),
+    "fmi2FreeInstance": frozenset(_FREE),
+    "fmi2SetupExperiment": frozenset({INSTANTIATED}),
+    "fmi2EnterInitializationMode": frozenset({INSTANTIATED}),
+    "fmi2ExitInitializationMode": frozenset({INIT}),
+    "fmi2Terminate": frozenset({STEP_COMPLETE, STEP_FAILED}),
+    "fmi2Reset": frozenset(_FREE),
+    "fmi2GetReal": frozenset(_GET),
+    "fmi2GetInteger": frozenset(_GET),
+    "fmi2GetBoolean": frozenset(_GET),
+    "fmi2GetString": frozenset(_GET),
+    "fmi2SetReal": frozenset(_SET),
+    "fmi2SetInteger": frozenset(_SET),
+    "fmi2SetBoolean": frozenset(_SET),
+    "fmi2SetString": frozenset(_SET),
+    "fmi2GetFMUstate": frozenset(_FREE),
+    "fmi2SetFMUstate": frozenset(_FREE),
+    "fmi2FreeFMUstate": frozenset(_FREE),
+    "fmi2SerializedFMUstateSize": frozenset(_FREE),
+    "fmi2SerializeFMUstate": frozenset(_FREE),
+    "fmi2DeSerializeFMUstate": frozenset(_FREE),
+    "fmi2GetDirectionalDerivative": frozenset(_GET),
+    "fmi2SetRealInputDerivatives": frozenset({INSTANTIATED, INIT, STEP_COMPLETE}),
+    "fmi2GetRealOutputDerivatives": frozenset({STEP_COMPLETE, STEP_FAILED, STEP_CANCELED, TERMINATED, ERROR}),
+    "fmi2DoStep": frozenset({STEP_COMPLETE}),
+    "fmi2CancelStep": frozenset({STEP_IN_PROGRESS}),
+    "fmi2GetStatus": frozenset(_STATUS),
+    "fmi2GetRealStatus": frozenset(_STATUS),
+    "fmi2GetIntegerStatus": frozenset(_STATUS),
+    "fmi2GetBooleanStatus": frozenset(_STATUS),
+    "fmi2GetStringStatus": frozenset(_STATUS),
+}
+
+# Functions that do not take a component (answered the same in every state).
+NO_INSTANCE = ("fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate")
+
+# What this FMU does not support, per its modelDescription.xml capability flags
+# (providesDirectionalDerivative, canInterpolateInputs, maxOutputDerivativeOrder = 0) and its
+# synchronous doStep (no pending status to query or cancel; FMI 2.0 defines no Integer status).
+# In a state the table allows they return fmi2Error with a "not supported" message.
+UNSUPPORTED = frozenset(
+    {
+        "fmi2GetDirectionalDerivative",
+        "fmi2SetRealInputDerivatives",
+        "fmi2GetRealOutputDerivatives",
+        "fmi2CancelStep",
+        "fmi2GetStatus",
+        "fmi2GetIntegerStatus",
+        "fmi2GetStringStatus",
+    }
+)
+
+# The state a successful call leads to (FMI 2.0 §4.2.4 transitions); absent: unchanged.
+NEXT_STATE = {
+    "fmi2EnterInitializationMode": INIT,
+    "fmi2ExitInitializationMode": STEP_COMPLETE,
+    "fmi2Terminate": TERMINATED,
+    "fmi2Reset": INSTANTIATED,
+    "fmi2DoStep": STEP_COMPLETE,
+}
+
+
+def allowed(function: str, state: str) -> bool:
+    return state in ALLOWED[function]
+
+
+def settable(causality: str, variability: str, initial: str | None, state: str) -> bool:
+    """FMI 2.0 §4.2.4 notes 1, 3, 6 (with §2.2.7's defaults): may fmi2SetXXX write this variable?
+
+    1 (instantiated): variability != constant and initial exact or approx — inputs too (they
+      carry a start value the master may overwrite before initialization).
+    3 (initializationMode): variability != constant and initial exact, or an input.
+    6 (stepComplete): an input, or a tunable parameter.
+    """
+    if state == INSTANTIATED:
+        return variability != "constant" and (causality == "input" or initial in ("exact", "approx"))
+    if state == INIT:
+        return variability != "constant" and (causality == "input" or initial == "exact")
+    if state == STEP_COMPLETE:
+        return causality == "input" or (causality == "parameter" and variability == "tunable")
+    return False
+
+
+def expected(function: str, state: str) -> tuple[int, str]:
+    """(status, reason) this project's FMUs must answer for a valid call in ``state``.
+
+    reason: "ok", "sequence" (refused by the state machine: fmi2Error and an "illegal call
+    sequence" message) or "unsupported" (fmi2Error, "not supported").
+    """
+    if not allowed(function, state):
+        return 3, "sequence"
+    if function in UNSUPPORTED:
+        return 3, "unsupported"
+    return 0, "ok"
