@@ -77,13 +77,11 @@ SPECIAL = [
     -1e9,
 ]
 STEPS = [1e-4, 1e-4, 1e-3, 1e-6, 3.3e-5, 5e-324, 1e-300, 1e9, 1e300, 0.0, -0.0, -1e-4, float("nan"), float("inf"), float("-inf")]
-# Known defects the long run finds, which --avoid-known-hangs steers around so that the CI run
-# stays meaningful for everything else (see conformance.extremes and out/conformance.md):
-# PismcController: fmi2ExitInitializationMode (and fmi2GetReal in initialization mode, which
-# previews it) never returns when a plant-model parameter makes the nominal model non-finite
-# (e.g. Dm = 1e200, ng = 1e-300): the gain certificate's SVD iterates forever. The option keeps
-# its Real values within 1e-6 <= |x| <= 1e6 and does not forge valid-checksum blobs for it.
-KNOWN_HANGS = {"PismcController": "certificate SVD does not terminate on a non-finite nominal model"}
+# --avoid-known-hangs keeps the controller's Real values within 1e-6 <= |x| <= 1e6 and forges no
+# valid-checksum controller blobs. It steered around a defect this harness found (the controller's
+# initialization looped forever on a non-finite nominal model, e.g. Dm = 1e200; fixed in
+# src/control/certificate.rs) and is kept for bisecting such a defect, should one come back.
+KNOWN_HANGS = {"PismcController": "initialization on a non-finite nominal model (fixed)"}
 CATEGORIES = [b"logStatusError", b"logStatusWarning", b"logEvents", b"logCalls"]
 
 

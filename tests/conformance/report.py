@@ -123,7 +123,7 @@ def misuse_check(work: Path, long: bool) -> Check:
     runs = []
     if long:
         with ThreadPoolExecutor(max_workers=2) as pool:
-            runs = list(pool.map(lambda seed: _misuse_run(seed, 5_000_000, True, work), (101, 102)))
+            runs = list(pool.map(lambda seed: _misuse_run(seed, 5_000_000, False, work), (101, 102)))
         # Without avoiding the known hang: each hang ends a run (after ~10^4 calls typically); the
         # next seed starts another, up to 2 * 10^5 calls or 12 runs.
         budget, seed = 200_000, 200
@@ -133,7 +133,7 @@ def misuse_check(work: Path, long: bool) -> Check:
             budget -= max(s["calls"], 1)
             seed += 1
     else:
-        runs = [_misuse_run(20260612, 120_000, True, work)]
+        runs = [_misuse_run(20260612, 120_000, False, work)]
     calls = sum(s["calls"] for s in runs)
     crashes = sum(1 for s in runs if s["crashed"])
     hangs = [s.get("hang") for s in runs if s.get("hang")]

@@ -1,7 +1,8 @@
 """Conformance: extreme parameter values (tests/conformance/extremes.py). Every settable Real
-parameter, alone, at each extreme value its rules accept: initialization and steps answer in
-bounded time and never crash. The plant over the whole table; the controller over the values
-it survives, plus the case that used to hang (a non-finite nominal model made the certificate's SVD spin)."""
+parameter of both FMUs, alone, at each extreme value its rules accept: initialization and steps
+answer in bounded time (a call still running after 3 s is a hang) and never crash. This scan
+found the controller's initialization looping forever on a non-finite nominal model
+(e.g. Dm = 1e200; fixed in src/control/certificate.rs)."""
 
 from __future__ import annotations
 
@@ -24,21 +25,9 @@ def _child_env(monkeypatch):
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join([str(TESTS), str(TESTS.parent / "python")]))
 
 
-def bad(results):
-    return [r for r in results if r["result"] == "hang" or r["result"].startswith("crash")]
-
-
-def test_plant_survives_every_extreme_parameter(tmp_path):
-    results = extremes.run(PLANT, str(tmp_path / "plant.jsonl"), deadline=3.0)
-    assert len(results) == len(extremes.cases(extremes.Library.open(PLANT)))
-    assert not bad(results), bad(results)
-
-
-def test_controller_survives_moderately_extreme_parameters(tmp_path):
-    results = extremes.run(CONTROLLER, str(tmp_path / "ctl.jsonl"), values=[1e-30, 1e30, -1e30], deadline=3.0)
-    assert not bad(results), bad(results)
-
-
-def test_controller_initialization_returns_for_a_huge_motor_displacement(tmp_path):
-    results = extremes.run(CONTROLLER, str(tmp_path / "hang.jsonl"), values=[1e200], names=["Dm"], deadline=3.0)
-    assert not bad(results), bad(results)
+@pytest.mark.parametrize("fmu", [PLANT, CONTROLLER], ids=lambda p: p.stem)
+def test_every_extreme_parameter_answers_in_bounded_time(fmu, tmp_path):
+    results = extremes.run(fmu, str(tmp_path / "extremes.jsonl"), deadline=3.0)
+    assert len(results) == len(extremes.cases(extremes.Library.open(fmu)))
+    bad = [r for r in results if r["result"] == "hang" or r["result"].startswith("crash")]
+    assert not bad, bad

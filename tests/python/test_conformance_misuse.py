@@ -1,7 +1,7 @@
 """Conformance: randomised misuse of both FMUs' C API (tests/conformance/misuse.py) for at least
 10^5 calls, in a child process: a crash (exit by a signal), a hang or any broken invariant fails.
 
-CI runs it with --avoid-known-hangs (see KNOWN_HANGS in misuse.py); the long run
+CI runs it without --avoid-known-hangs (KNOWN_HANGS in misuse.py is empty); the long run
 (bash scripts/conformance.sh --long) runs without it."""
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ CALLS = 120_000
 def test_random_misuse_survives(tmp_path):
     require_fmus()
     out = tmp_path / "misuse.json"
-    r = run_module("conformance.misuse", *FMUS, "--calls", CALLS, "--seed", 20260612, "--avoid-known-hangs", "--json", out, timeout=900)
+    r = run_module("conformance.misuse", *FMUS, "--calls", CALLS, "--seed", 20260612, "--json", out, timeout=900)
     assert not r.crashed, f"the FMU crashed the process ({r.describe()}): {r.stderr[-3000:]}"
     summary = json.loads(out.read_text())
     print(json.dumps({k: summary[k] for k in ("calls", "failures", "elapsed_s", "by_status", "checks")}, indent=1))
