@@ -50,7 +50,6 @@ fn vr<M: FmuModel>(raw: u16) -> u32 {
 
 fn run<M: FmuModel>(ops: &[Op]) {
     let mut inst = Instance::<M>::new(Logger::silent());
-    let mut tame = true;
     let has_max_step = M::VARIABLES
         .iter()
         .find(|v| v.name == "integrator.max_step");
@@ -70,9 +69,6 @@ fn run<M: FmuModel>(ops: &[Op]) {
                         );
                     }
                     Ok(()) => {
-                        tame &= values
-                            .iter()
-                            .all(|x| *x == 0.0 || (1e-6..=1e6).contains(&x.abs()));
                         if inst.state() == FmiState::StepComplete && !vrs.is_empty() {
                             // The last write of each reference wins.
                             let mut out = vec![0.0; vrs.len()];
@@ -115,9 +111,7 @@ fn run<M: FmuModel>(ops: &[Op]) {
                 let _ = inst.enter_initialization_mode();
             }
             Op::Exit => {
-                if tame || M::MODEL_IDENTIFIER != "PismcController" {
-                    let _ = inst.exit_initialization_mode();
-                }
+                let _ = inst.exit_initialization_mode();
             }
             Op::Step(k) => {
                 let h = STEPS[*k as usize % STEPS.len()];
@@ -138,7 +132,6 @@ fn run<M: FmuModel>(ops: &[Op]) {
             }
             Op::Reset => {
                 let _ = inst.reset();
-                tame = true;
             }
         }
     }

@@ -3,11 +3,10 @@
     python -m conformance.report [--long] [--fuzz-seconds 60] --out out/conformance.md
 
 Fast (default, minutes; what CI runs through pytest as well): the call-sequence matrix, 1.2e5
-misuse calls, the extreme-parameter scan (plant complete, controller's survivable values),
+misuse calls, the extreme-parameter scan of both FMUs,
 memcheck of 10^4 instantiate/free cycles and a 1 s closed loop, binary hygiene, and the pytest /
 cargo tests for physical bad input, state portability, concurrency and the importers.
-Long (--long): 10^7 misuse calls (two parallel processes, the known hang avoided) plus up to
-2 * 10^5 calls (12 runs) without avoiding it, the complete extreme scan of both FMUs, the full 4 s closed loop under
+Long (--long): 10^7 misuse calls (two parallel processes), the full 4 s closed loop under
 memcheck, and cargo fuzz on both targets for --fuzz-seconds each.
 """
 
@@ -124,14 +123,6 @@ def misuse_check(work: Path, long: bool) -> Check:
     if long:
         with ThreadPoolExecutor(max_workers=2) as pool:
             runs = list(pool.map(lambda seed: _misuse_run(seed, 5_000_000, False, work), (101, 102)))
-        # Without avoiding the known hang: each hang ends a run (after ~10^4 calls typically); the
-        # next seed starts another, up to 2 * 10^5 calls or 12 runs.
-        budget, seed = 200_000, 200
-        while budget > 0 and seed < 212:
-            s = _misuse_run(seed, budget, False, work)
-            runs.append(s)
-            budget -= max(s["calls"], 1)
-            seed += 1
     else:
         runs = [_misuse_run(20260612, 120_000, False, work)]
     calls = sum(s["calls"] for s in runs)
@@ -139,10 +130,7 @@ def misuse_check(work: Path, long: bool) -> Check:
     hangs = [s.get("hang") for s in runs if s.get("hang")]
     failures = [f for s in runs for f in s.get("failure_list", []) if not f.startswith("hang")]
     c.cases = calls
-    restricted = runs[:2] if long else runs  # the runs that avoid the known hang
-    c.ok = crashes == 0 and not failures and all(s["exit"] == 0 for s in restricted)
-    if long and hangs:
-        c.known = f"{len(hangs)} hang(s) of PismcController's initialization in the unrestricted runs"
+    c.ok = crashes == 0 and not failures and not hangs and all(s["exit"] == 0 for s in runs)
     statuses = Counter()
     checks = Counter()
     for s in runs:
@@ -156,13 +144,10 @@ def misuse_check(work: Path, long: bool) -> Check:
     if slowest:
         c.figures.append(f"slowest call: {slowest.get('seconds')} s ({slowest.get('call', '')[:100]})")
     c.details.append(
-        "Runs: " + "; ".join(f"seed {s.get('seed')}: {s['calls']:,} calls, exit {s['exit']}" + (" (--avoid-known-hangs)" if s in restricted else " (unrestricted)") for s in runs)
+        "Runs: " + "; ".join(f"seed {s.get('seed')}: {s['calls']:,} calls, exit {s['exit']}" for s in runs)
     )
     if hangs:
-        c.details.append(
-            "Hangs found without --avoid-known-hangs (the known controller defect, see the extreme-parameter check): "
-            + "; ".join(h[:160] for h in hangs[:5])
-        )
+        c.details.append("Hangs (a call still running after 10 s): " + "; ".join(h[:160] for h in hangs[:5]))
     for f in failures[:20]:
         c.details.append(f"FAIL {f[:300]}")
     for s in runs:
@@ -180,8 +165,7 @@ def extremes_check(work: Path, long: bool) -> Check:
     os.environ["PYTHONPATH"] = os.pathsep.join([str(TESTS), str(REPO / "python")])
     try:
         results += [dict(r, fmu="HydraulicManipulator") for r in extremes.run(FMUS[0], str(work / "ext_plant.jsonl"), deadline=3.0)]
-        values = None if long else [1e-30, 1e30, -1e30]
-        results += [dict(r, fmu="PismcController") for r in extremes.run(FMUS[1], str(work / "ext_ctl.jsonl"), values=values, deadline=3.0)]
+        results += [dict(r, fmu="PismcController") for r in extremes.run(FMUS[1], str(work / "ext_ctl.jsonl"), deadline=3.0)]
     finally:
         os.chdir(env_cwd)
     c.cases = len(results)
@@ -190,23 +174,15 @@ def extremes_check(work: Path, long: bool) -> Check:
     outcome = Counter((r["fmu"], r["result"] if not r["result"].endswith("steps") else "stepped") for r in results)
     c.figures.append(f"{len(results)} cases; hangs: {len(hangs)}; crashes: {len(crashes)}")
     c.figures.append("outcomes: " + ", ".join(f"{f} {k}: {n}" for (f, k), n in sorted(outcome.items())))
-    c.ok = not crashes and not [h for h in hangs if h["fmu"] != "PismcController"]
-    if hangs:
-        c.known = f"{len(hangs)} PismcController initializations never return"
-    if hangs:
-        names = sorted({h["case"][0] for h in hangs})
-        vals = Counter(h["case"][1] for h in hangs)
-        c.details.append(
-            f"**Known defect (not fixed here: src/control)**: PismcController's fmi2ExitInitializationMode never returns in "
-            f"{len(hangs)} cases: parameters {', '.join(names)} at {', '.join(f'{v:g} ({n})' for v, n in vals.most_common())}. "
-            "The nominal model turns non-finite and the gain certificate's SVD (nalgebra, no iteration limit) loops "
-            "forever; fmi2GetReal in initialization mode, which previews the initialization, hangs the same way. "
-            "Reproduce: instantiate, fmi2SetReal(Dm = 1e200), enter and exit initialization mode."
-        )
-        if not long:
-            c.details.append("(the fast run scans the controller only at 1e-30, 1e30, -1e30; --long scans everything)")
-    if long and not hangs:
-        c.details.append("No hang: the controller defect is fixed; remove the strict xfail in test_conformance_extremes.py.")
+    c.ok = not crashes and not hangs
+    for h in (hangs + crashes)[:20]:
+        c.details.append(f"FAIL {h['fmu']}: {h['case'][0]} = {h['case'][1]!r}: {h['result']} in {h.get('call', '?')}")
+    c.details.append(
+        "Each settable Real parameter alone at 5e-324, 1e-300, 1e-30, 1e30, 1e100, 1e200, 1e300, DBL_MAX, -1e300, -1e30; "
+        "then initialization and 20 steps, each call within 3 s. This scan (with the misuse run) found PismcController's "
+        "initialization looping forever in 92 of these cases (nominal model non-finite, SVD without an iteration limit); "
+        "fixed in src/control/certificate.rs."
+    )
     return c
 
 

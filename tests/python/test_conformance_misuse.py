@@ -1,8 +1,8 @@
 """Conformance: randomised misuse of both FMUs' C API (tests/conformance/misuse.py) for at least
 10^5 calls, in a child process: a crash (exit by a signal), a hang or any broken invariant fails.
 
-CI runs it without --avoid-known-hangs (KNOWN_HANGS in misuse.py is empty); the long run
-(bash scripts/conformance.sh --long) runs without it."""
+CI and the long run (bash scripts/conformance.sh --long, 10^7 calls) run it without
+--avoid-known-hangs (kept in misuse.py for bisecting the controller hang it found, now fixed)."""
 
 from __future__ import annotations
 
