@@ -83,7 +83,7 @@ fn bench(c: &mut Criterion) {
     let plant = warm.plant;
     c.bench_function("HydraulicManipulator doStep (h = 1e-4)", |b| {
         b.iter_batched_ref(
-            || plant_copy(&plant),
+            || copy(&plant),
             |p| p.do_step(black_box(t), black_box(h)).unwrap(),
             criterion::BatchSize::SmallInput,
         )
@@ -91,7 +91,7 @@ fn bench(c: &mut Criterion) {
     let ctrl = warm.ctrl;
     c.bench_function("PismcController doStep (continuous law)", |b| {
         b.iter_batched_ref(
-            || ctrl_copy(&ctrl),
+            || copy(&ctrl),
             |p| p.do_step(black_box(t), black_box(h)).unwrap(),
             criterion::BatchSize::SmallInput,
         )
@@ -112,13 +112,7 @@ fn bench(c: &mut Criterion) {
 }
 
 /// An instance in the same state (through the layer's own FMU-state path).
-fn plant_copy(i: &Instance<HydraulicManipulator>) -> Instance<HydraulicManipulator> {
-    let mut c = Instance::new(Logger::silent());
-    c.restore(&i.snapshot("bench").unwrap()).unwrap();
-    c
-}
-
-fn ctrl_copy(i: &Instance<PismcController>) -> Instance<PismcController> {
+fn copy<M: FmuModel>(i: &Instance<M>) -> Instance<M> {
     let mut c = Instance::new(Logger::silent());
     c.restore(&i.snapshot("bench").unwrap()).unwrap();
     c

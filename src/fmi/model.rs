@@ -53,3 +53,21 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
         Ok(())
     }
 }
+
+/// The generated metadata items of an [`FmuModel`] impl, from a build.rs-generated `vars` module:
+/// `impl FmuModel for M { generated_metadata!(vars); ... }`.
+#[macro_export]
+macro_rules! generated_metadata {
+    ($vars:ident) => {
+        const MODEL_IDENTIFIER: &'static str = $vars::MODEL_IDENTIFIER;
+        const GUID: &'static str = $vars::GUID;
+        const VARIABLES: &'static [$crate::fmi::variables::Variable] = $vars::VARIABLES;
+
+        fn lookup(
+            value_type: $crate::fmi::variables::ValueType,
+            vr: u32,
+        ) -> Option<&'static $crate::fmi::variables::Variable> {
+            $vars::lookup(value_type, vr)
+        }
+    };
+}

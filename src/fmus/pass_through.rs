@@ -39,16 +39,7 @@ pub struct PassThroughPlant {
 }
 
 impl FmuModel for PassThroughPlant {
-    const MODEL_IDENTIFIER: &'static str = plant_vars::MODEL_IDENTIFIER;
-    const GUID: &'static str = plant_vars::GUID;
-    const VARIABLES: &'static [crate::fmi::variables::Variable] = plant_vars::VARIABLES;
-
-    fn lookup(
-        value_type: crate::fmi::variables::ValueType,
-        vr: u32,
-    ) -> Option<&'static crate::fmi::variables::Variable> {
-        plant_vars::lookup(value_type, vr)
-    }
+    crate::generated_metadata!(plant_vars);
 
     fn new() -> Self {
         PassThroughPlant {
@@ -115,16 +106,7 @@ pub struct PassThroughController {
 }
 
 impl FmuModel for PassThroughController {
-    const MODEL_IDENTIFIER: &'static str = controller_vars::MODEL_IDENTIFIER;
-    const GUID: &'static str = controller_vars::GUID;
-    const VARIABLES: &'static [crate::fmi::variables::Variable] = controller_vars::VARIABLES;
-
-    fn lookup(
-        value_type: crate::fmi::variables::ValueType,
-        vr: u32,
-    ) -> Option<&'static crate::fmi::variables::Variable> {
-        controller_vars::lookup(value_type, vr)
-    }
+    crate::generated_metadata!(controller_vars);
 
     fn new() -> Self {
         PassThroughController {

@@ -228,16 +228,7 @@ impl PismcController {
 }
 
 impl FmuModel for PismcController {
-    const MODEL_IDENTIFIER: &'static str = vars::MODEL_IDENTIFIER;
-    const GUID: &'static str = vars::GUID;
-    const VARIABLES: &'static [crate::fmi::variables::Variable] = vars::VARIABLES;
-
-    fn lookup(
-        value_type: crate::fmi::variables::ValueType,
-        vr: u32,
-    ) -> Option<&'static crate::fmi::variables::Variable> {
-        vars::lookup(value_type, vr)
-    }
+    crate::generated_metadata!(vars);
 
     fn new() -> Self {
         PismcController {
