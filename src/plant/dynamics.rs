@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 
 use super::actuator::{flow_gain, spool_displacement};
 use super::arm::{evaluate, gravity, ArmDynamics};
-use super::linalg::solve_spd3;
+use super::linalg::solve_waist_decoupled;
 use super::params::PlantParams;
 use super::state::PlantState;
 
@@ -27,7 +27,7 @@ fn acceleration_and_arm(p: &PlantParams, x: &PlantState) -> (Vector3<f64>, ArmDy
         - x.theta_m * a.g_spring
         - cube * a.gn
         - (arm.c + arm.g) * ng;
-    (solve_spd3(&lhs, &rhs), arm)
+    (solve_waist_decoupled(&lhs, &rhs), arm)
 }
 
 /// θ̈m: motor accelerations. No dependence on u: the valve changes ṖL, not θ̈m.

@@ -2,14 +2,48 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-/// Solve A x = b for a 3×3 matrix expected to be symmetric positive definite.
+/// Solve A x = b for the reflected inertia A = Jm I + ng² M(θ) of §4.
 ///
-/// Cholesky first (the (Jm I + ng² M) of §4 is SPD for any physical parameter set); LU with
-/// partial pivoting if that fails (e.g. a negative inertia from bad parameters); NaNs if both fail,
-/// so that the caller's finiteness check reports it instead of this function panicking.
-pub fn solve_spd3(a: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
-    if let Some(ch) = a.cholesky() {
-        return ch.solve(b);
+/// M12 = M13 = 0 (§2: the waist axis is perpendicular to the shoulder and elbow axes), so A is
+/// block-diagonal: the waist is one division and the shoulder–elbow block a 2×2 solve by
+/// Cramer's rule. That is a third of the dependent divisions and none of the square roots of a
+/// Cholesky factorisation, on the plant's hot path (four solves per RK4 step). For an SPD block
+/// (every physical parameter set) Cramer's rule is backward stable; a singular block, possible
+/// only with non-physical parameters, gives non-finite entries that the caller's finiteness check
+/// reports.
+pub fn solve_waist_decoupled(a: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+    debug_assert!(a[(0, 1)] == 0.0 && a[(0, 2)] == 0.0 && a[(1, 0)] == 0.0 && a[(2, 0)] == 0.0);
+    let (a22, a23, a32, a33) = (a[(1, 1)], a[(1, 2)], a[(2, 1)], a[(2, 2)]);
+    let det = a22 * a33 - a23 * a32;
+    Vector3::new(
+        b[0] / a[(0, 0)],
+        (a33 * b[1] - a23 * b[2]) / det,
+        (a22 * b[2] - a32 * b[1]) / det,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_a_general_lu_solve() {
+        // A waist-decoupled SPD matrix with a strongly coupled shoulder–elbow block.
+        let a = Matrix3::new(3.0, 0.0, 0.0, 0.0, 2.0, 1.5, 0.0, 1.5, 1.25);
+        let b = Vector3::new(1.0, -2.0, 0.5);
+        let x = solve_waist_decoupled(&a, &b);
+        let reference = a.lu().solve(&b).unwrap();
+        assert!(
+            (x - reference).norm() <= 1e-14 * reference.norm(),
+            "{x} vs {reference}"
+        );
+        assert!((a * x - b).norm() <= 1e-14 * b.norm());
     }
-    a.lu().solve(b).unwrap_or_else(|| Vector3::repeat(f64::NAN))
+
+    #[test]
+    fn a_singular_block_gives_non_finite_entries_not_a_panic() {
+        let a = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0);
+        let x = solve_waist_decoupled(&a, &Vector3::new(1.0, 1.0, 2.0));
+        assert!(x[0].is_finite() && !x[1].is_finite() && !x[2].is_finite());
+    }
 }
