@@ -182,6 +182,9 @@ fn rust_f64(s: &str) -> String {
     format!("{v:?}")
 }
 
+/// Value references index the generated lookup tables directly, so they must stay small.
+const MAX_VALUE_REFERENCE: u32 = 65_536;
+
 fn generate(path: &Path, md: &ModelDescription) -> String {
     let enums: BTreeMap<&str, (i32, i32)> = md
         .type_definitions
@@ -196,7 +199,8 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
         .collect();
 
     let mut table = String::new();
-    let mut lookup_arms = String::new();
+    // API type -> (value reference, index in VARIABLES)
+    let mut dense_index: BTreeMap<&str, Vec<(u32, usize)>> = BTreeMap::new();
     // (type enum, variant) -> its members' (value reference, array index)
     let mut variants: BTreeMap<(&str, String), Vec<Member>> = BTreeMap::new();
     let mut seen = BTreeMap::new();
@@ -280,13 +284,18 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
             variant_name(initial),
         )
         .expect("write to String");
-        writeln!(
-            lookup_arms,
-            "        (ValueType::{api}, {}) => {},",
-            v.value_reference,
-            seen.len() - 1
-        )
-        .expect("write to String");
+        assert!(
+            v.value_reference < MAX_VALUE_REFERENCE,
+            "{}: {} has valueReference {}; keep them below {MAX_VALUE_REFERENCE} so the \
+             generated lookup tables stay small",
+            path.display(),
+            v.name,
+            v.value_reference
+        );
+        dense_index
+            .entry(api)
+            .or_default()
+            .push((v.value_reference, seen.len() - 1));
         let (base, index) = split_name(&v.name);
         variants
             .entry((api, variant_name(&base)))
@@ -301,15 +310,37 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
          pub const GUID: &str = {:?};\n\n\
          /// Every variable of the XML, in document order.\n\
          pub static VARIABLES: &[Variable] = &[\n{table}];\n\n\
-         /// The variable with this value reference of this type (a match, not a search: the\n\
-         /// layer looks one up for every value a caller gets or sets).\n\
+         /// The variable with this value reference of this type: two table loads, since the\n\
+         /// layer looks one up for every value a caller gets or sets.\n\
+         #[inline]\n\
          pub fn lookup(value_type: ValueType, vr: u32) -> Option<&'static Variable> {{\n\
-         \x20   let index = match (value_type, vr) {{\n{lookup_arms}        _ => return None,\n    }};\n\
-         \x20   Some(&VARIABLES[index])\n}}\n",
+         \x20   let by_reference: &[u16] = match value_type {{\n\
+         \x20       ValueType::Real => &REAL_INDEX,\n\
+         \x20       ValueType::Integer => &INTEGER_INDEX,\n\
+         \x20       ValueType::Boolean => &BOOLEAN_INDEX,\n\
+         \x20   }};\n\
+         \x20   let index = *by_reference.get(usize::try_from(vr).ok()?)?;\n\
+         \x20   VARIABLES.get(usize::from(index))\n}}\n",
         path.display(),
         md.co_simulation.model_identifier,
         md.guid
     );
+    for api in ["Real", "Integer", "Boolean"] {
+        let members = dense_index.get(api).map_or(&[][..], Vec::as_slice);
+        let mut by_vr = vec![u16::MAX; members.iter().map(|m| m.0 as usize + 1).max().unwrap_or(0)];
+        for &(vr, index) in members {
+            by_vr[vr as usize] = u16::try_from(index).expect("fewer than 65535 variables");
+        }
+        writeln!(
+            code,
+            "\n/// {api} value reference -> index in VARIABLES ({} = none).\n\
+             static {}_INDEX: [u16; {}] = {by_vr:?};",
+            u16::MAX,
+            api.to_ascii_uppercase(),
+            by_vr.len()
+        )
+        .expect("write");
+    }
     for api in ["Real", "Integer", "Boolean"] {
         let of_type: Vec<_> = variants.iter().filter(|((a, _), _)| *a == api).collect();
         writeln!(
@@ -336,21 +367,30 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
                 writeln!(code, "    {variant},").expect("write");
             }
         }
-        writeln!(
-            code,
-            "}}\n\nimpl {api} {{\n    pub fn from_value_reference(vr: u32) -> Option<Self> {{\n        match vr {{"
-        )
-        .expect("write");
+        let mut by_vr: Vec<String> = Vec::new();
         for ((_, variant), members) in &of_type {
             for (vr, index) in members.iter() {
-                match index {
-                    Some(i) => writeln!(code, "            {vr} => Some(Self::{variant}({i})),"),
-                    None => writeln!(code, "            {vr} => Some(Self::{variant}),"),
+                let vr = *vr as usize;
+                if by_vr.len() <= vr {
+                    by_vr.resize(vr + 1, "None".into());
                 }
-                .expect("write");
+                by_vr[vr] = match index {
+                    Some(i) => format!("Some({api}::{variant}({i}))"),
+                    None => format!("Some({api}::{variant})"),
+                };
             }
         }
-        writeln!(code, "            _ => None,\n        }}\n    }}\n}}").expect("write");
+        writeln!(
+            code,
+            "}}\n\n/// {api} value reference -> variable (`None`: no {api} variable has it).\n\
+             static {upper}_BY_REFERENCE: [Option<{api}>; {n}] = [{list}];\n\n\
+             impl {api} {{\n    #[inline]\n    pub fn from_value_reference(vr: u32) -> Option<Self> {{\n\
+             \x20       *{upper}_BY_REFERENCE.get(usize::try_from(vr).ok()?)?\n    }}\n}}",
+            upper = api.to_ascii_uppercase(),
+            n = by_vr.len(),
+            list = by_vr.join(", "),
+        )
+        .expect("write");
         for ((_, variant), members) in &of_type {
             if members[0].1.is_some() {
                 writeln!(

@@ -1,5 +1,6 @@
-//! The FMUs' doStep through the FMI layer (state machine, checks, held outputs; no C ABI), and
-//! the whole 4 s closed loop at h = 1e-4 in-process, Gauss–Seidel as in MODEL.md §8.
+//! The FMUs' doStep and value exchange through the FMI layer (state machine, checks, held
+//! outputs; no C ABI), and the whole 4 s closed loop at h = 1e-4 in-process, Gauss–Seidel as in
+//! MODEL.md §8.
 
 use std::hint::black_box;
 
@@ -80,7 +81,7 @@ fn bench(c: &mut Criterion) {
     }
     let t = 10_000.0 * h;
 
-    let plant = warm.plant;
+    let plant = copy(&warm.plant);
     c.bench_function("HydraulicManipulator doStep (h = 1e-4)", |b| {
         b.iter_batched_ref(
             || copy(&plant),
@@ -88,13 +89,28 @@ fn bench(c: &mut Criterion) {
             criterion::BatchSize::SmallInput,
         )
     });
-    let ctrl = warm.ctrl;
+    let ctrl = copy(&warm.ctrl);
     c.bench_function("PismcController doStep (continuous law)", |b| {
         b.iter_batched_ref(
             || copy(&ctrl),
             |p| p.do_step(black_box(t), black_box(h)).unwrap(),
             criterion::BatchSize::SmallInput,
         )
+    });
+
+    // The value exchange of one closed-loop step as the runner and cosim.run do it.
+    let outputs: Vec<u32> = names(&["theta_m", "omega_m", "alpha_m", "theta", "p_L"])
+        .iter()
+        .map(|n| vr::<HydraulicManipulator>(n))
+        .collect();
+    c.bench_function("HydraulicManipulator fmi2GetReal (15 outputs)", |b| {
+        let mut out = [0.0; 15];
+        b.iter(|| plant.get_reals(black_box(&outputs), &mut out).unwrap())
+    });
+    let mut ctrl_in = copy(&ctrl);
+    let (x_in, x) = (warm.x_in.clone(), [0.01; 9]);
+    c.bench_function("PismcController fmi2SetReal (9 inputs)", |b| {
+        b.iter(|| ctrl_in.set_reals(black_box(&x_in), black_box(&x)).unwrap())
     });
 
     let mut group = c.benchmark_group("closed loop");

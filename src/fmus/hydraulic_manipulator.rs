@@ -168,6 +168,10 @@ impl FmuModel for HydraulicManipulator {
     }
 
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
+        // Only parameters have a rule beyond [min, max]; the inputs u skip the name match.
+        if matches!(Real::from_value_reference(vr), Some(Real::U(_)) | None) {
+            return Ok(());
+        }
         let name = name_of(vr);
         let positive = PlantParams::must_be_positive(name) || name == "integrator.max_step";
         if positive && value <= 0.0 {

@@ -44,6 +44,15 @@ impl Law {
     }
 }
 
+/// What one sample produces: the held outputs and the advanced integral state ξ.
+struct Sample {
+    u: [f64; 3],
+    sigma: [f64; 3],
+    theta_d: [f64; 3],
+    e: [f64; 3],
+    xi: [f64; 3],
+}
+
 /// What exitInitializationMode computes.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Design {
@@ -126,8 +135,9 @@ impl PismcController {
         }
     }
 
-    /// One sample at `time`: sets the held outputs and returns the advanced ξ (over `h`).
-    fn sample(&mut self, design: &Design, time: f64, h: f64) -> Result<[f64; 3], String> {
+    /// One sample at `time`: the held outputs and the ξ advanced over `h`, or why the command
+    /// is not finite. It reads the model only, so a refused sample changes nothing.
+    fn sample(&self, design: &Design, time: f64, h: f64) -> Result<Sample, String> {
         let ng = self.params.actuator.ng;
         let r = self.reference(time);
         let mut x = State9::zeros();
@@ -163,11 +173,13 @@ impl PismcController {
                 self.theta_m, self.omega_m, self.alpha_m
             ));
         }
-        self.u = u.into();
-        self.sigma = sigma.into();
-        self.theta_d = r.theta.into();
-        self.e = core::array::from_fn(|i| ng * self.theta_m[i] - r.theta[i]);
-        Ok(xi.into())
+        Ok(Sample {
+            u: u.into(),
+            sigma: sigma.into(),
+            theta_d: r.theta.into(),
+            e: core::array::from_fn(|i| ng * self.theta_m[i] - r.theta[i]),
+            xi: xi.into(),
+        })
     }
 
     /// Checks the parameters as a design and computes it (§7.1–7.4).
@@ -382,6 +394,10 @@ impl FmuModel for PismcController {
     }
 
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
+        // Only physical parameters have a rule beyond [min, max]; inputs skip the name match.
+        if !matches!(Real::from_value_reference(vr), Some(PHYSICAL_PARAMETERS!())) {
+            return Ok(());
+        }
         let name = name_of(vr);
         if PlantParams::must_be_positive(name) && value <= 0.0 {
             return Err(format!("{name} = {value} must be > 0"));
@@ -424,11 +440,19 @@ impl FmuModel for PismcController {
     }
 
     fn do_step(&mut self, time: f64, h: f64, _log: &Logger) -> Result<(), String> {
+        // By reference: the design (gains, nominal models, certificate) is large to copy per step.
         let design = self
             .design
+            .as_ref()
             .ok_or("no design (exitInitializationMode did not run)")?;
-        // `sample` writes nothing unless the command is finite, so an error leaves us unchanged.
-        self.xi = self.sample(&design, time, h)?;
+        let Sample {
+            u,
+            sigma,
+            theta_d,
+            e,
+            xi,
+        } = self.sample(design, time, h)?;
+        (self.u, self.sigma, self.theta_d, self.e, self.xi) = (u, sigma, theta_d, e, xi);
         Ok(())
     }
 
