@@ -1,10 +1,10 @@
-//! Plant hot paths: one `derivatives` evaluation and one 1e-4 s co-simulation step
-//! (one RK4 step = four evaluations).
+//! Plant hot paths: one right-hand-side evaluation (with and without its per-step constants
+//! prepared) and one 1e-4 s co-simulation step (one RK4 step = four evaluations).
 
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use hydro_pismc::plant::{derivatives, Plant, PlantParams};
+use hydro_pismc::plant::{derivatives, Dynamics, Plant, PlantParams};
 use nalgebra::Vector3;
 
 fn bench_plant(c: &mut Criterion) {
@@ -21,6 +21,10 @@ fn bench_plant(c: &mut Criterion) {
 
     c.bench_function("derivatives", |b| {
         b.iter(|| derivatives(black_box(&params), black_box(&state), black_box(&u)))
+    });
+    let dynamics = Dynamics::new(&params);
+    c.bench_function("Dynamics::derivatives (constants prepared)", |b| {
+        b.iter(|| black_box(&dynamics).derivatives(black_box(&state), black_box(&u)))
     });
     c.bench_function("Plant::step(1e-4, 1e-4)", |b| {
         b.iter(|| {

@@ -34,8 +34,18 @@ fn sgn(x: f64) -> f64 {
 /// The clamp stops the square root going imaginary when the load pressure reaches the supply on
 /// the open side: the valve then passes no flow instead of reversing it.
 pub fn flow_gain(a: &ActuatorParams, xv: f64, p_l: f64) -> f64 {
-    let drop = (a.ps - sgn(xv) * p_l).max(0.0);
-    a.cd * a.w * (drop / a.rho).sqrt()
+    flow_gain_from(orifice_coefficient(a), a.ps, xv, p_l)
+}
+
+/// Cd w / √ρ: the orifice's flow gain per square root of pressure drop, m²/(s √Pa).
+pub fn orifice_coefficient(a: &ActuatorParams) -> f64 {
+    a.cd * a.w / a.rho.sqrt()
+}
+
+/// [`flow_gain`] with the orifice coefficient Cd w / √ρ and the supply pressure given, for a
+/// caller that evaluates many states of one valve.
+pub fn flow_gain_from(orifice: f64, ps: f64, xv: f64, p_l: f64) -> f64 {
+    orifice * (ps - sgn(xv) * p_l).max(0.0).sqrt()
 }
 
 /// True when the square-root clamp of [`flow_gain`] is active: Ps − sgn(xv) PL ≤ 0.

@@ -50,71 +50,108 @@ impl Trig {
     }
 }
 
-/// Pose-independent lumped constants of §2: A2, A3, a, b.
-#[derive(Clone, Copy, Debug)]
-struct Lumped {
-    /// A2 = In2 − Ia2 + m2 lc2².
-    a2: f64,
-    /// A3 = In3 − Ia3.
-    a3: f64,
-    /// a = m2 lc2 + (m3 + mp) l2: mass moment about the shoulder of link 2 plus the forearm
-    /// and payload masses taken at the elbow (the part of gravity that depends on θ2 alone).
-    a: f64,
-    /// b = m3 lc3 + mp l3: mass moment of the forearm and payload about the elbow.
-    b: f64,
+/// The pose-independent constants of §2 for one parameter set and payload: M, c and g are
+/// these times products of the pose's sines and cosines.
+///
+/// With r3 = l2 s2 + lc3 s23 and rp = l2 s2 + l3 s23 (the horizontal distances of the forearm
+/// COM and the payload from the waist axis), m3 r3² + mp rp² expands into K2 s2² + K23 s23² +
+/// 2 l2 b s2 s23 with the constants below. Computing them once per step rather than per
+/// right-hand-side evaluation takes most of the arithmetic off the plant's hot path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmCoefficients {
+    /// I1: the waist inertia that does not swing with the pose.
+    i1: f64,
+    /// Ia2: link 2's inertia along its line (its waist share goes as c2²).
+    ia2: f64,
+    /// Ia3: link 3's inertia along its line (its waist share goes as c23²).
+    ia3: f64,
+    /// K2 = In2 + m2 lc2² + (m3 + mp) l2²: the waist inertia that goes as s2².
+    k2: f64,
+    /// K23 = In3 + m3 lc3² + mp l3²: the waist inertia that goes as s23².
+    k23: f64,
+    /// l2 b with b = m3 lc3 + mp l3 (forearm and payload mass moment about the elbow): the
+    /// shoulder–elbow coupling, 2 l2 b s2 s23 in M11 and l2 b c3 in M22 and M23.
+    l2b: f64,
+    /// M22 at c3 = 0: Ij2 + Ij3 + m2 lc2² + (m3 + mp) l2² + m3 lc3² + mp l3².
+    m22_0: f64,
+    /// M33 = Ij3 + m3 lc3² + mp l3² (pose-independent; also M23 at c3 = 0).
+    m33: f64,
+    /// g0 a with a = m2 lc2 + (m3 + mp) l2: the gravity moment that depends on θ2 alone.
+    g0a: f64,
+    /// g0 b: the gravity moment of the forearm and payload about the elbow.
+    g0b: f64,
 }
 
-impl Lumped {
-    fn new(p: &ArmParams, mp: f64) -> Self {
+impl ArmCoefficients {
+    /// The constants for `p` carrying `payload` (kg) at the wrist.
+    pub fn new(p: &ArmParams, payload: f64) -> Self {
+        let mp = payload;
+        let b = p.m3 * p.lc3 + mp * p.l3;
+        let m33 = p.ij3 + p.m3 * p.lc3 * p.lc3 + mp * p.l3 * p.l3;
+        // m2 lc2² + (m3 + mp) l2²: shared by the waist (K2) and the shoulder (M22).
+        let shoulder = p.m2 * p.lc2 * p.lc2 + (p.m3 + mp) * p.l2 * p.l2;
         Self {
-            a2: p.in2 - p.ia2 + p.m2 * p.lc2 * p.lc2,
-            a3: p.in3 - p.ia3,
-            a: p.m2 * p.lc2 + (p.m3 + mp) * p.l2,
-            b: p.m3 * p.lc3 + mp * p.l3,
+            i1: p.i1,
+            ia2: p.ia2,
+            ia3: p.ia3,
+            k2: p.in2 + shoulder,
+            k23: p.in3 + p.m3 * p.lc3 * p.lc3 + mp * p.l3 * p.l3,
+            l2b: p.l2 * b,
+            m22_0: p.ij2 + shoulder + m33,
+            m33,
+            g0a: p.g0 * (p.m2 * p.lc2 + (p.m3 + mp) * p.l2),
+            g0b: p.g0 * b,
         }
     }
-}
 
-/// M(θ) and the three independent partials of M that c and C need:
-/// d2 = ∂M11/∂θ2, d3 = ∂M11/∂θ3 and hh = l2 b sin θ3 (∂M22/∂θ3 = −2 hh, ∂M23/∂θ3 = −hh).
-fn mass_and_partials(
-    p: &ArmParams,
-    mp: f64,
-    t: &Trig,
-    k: &Lumped,
-) -> (Matrix3<f64>, f64, f64, f64) {
-    // Horizontal distances of the forearm COM (r3) and payload (rp) from the waist axis.
-    let r3 = p.l2 * t.s2 + p.lc3 * t.s23;
-    let rp = p.l2 * t.s2 + p.l3 * t.s23;
+    /// M(θ) and the three independent partials of M that c and C need:
+    /// d2 = ∂M11/∂θ2, d3 = ∂M11/∂θ3 and hh = l2 b sin θ3 (∂M22/∂θ3 = −2 hh, ∂M23/∂θ3 = −hh).
+    fn mass_and_partials(&self, t: &Trig) -> (Matrix3<f64>, f64, f64, f64) {
+        let k = self;
+        // Waist inertia: every body's inertia about the vertical, which swings with the pose.
+        let m11 = k.i1
+            + k.ia2 * t.c2 * t.c2
+            + k.k2 * t.s2 * t.s2
+            + k.ia3 * t.c23 * t.c23
+            + k.k23 * t.s23 * t.s23
+            + 2.0 * k.l2b * t.s2 * t.s23;
+        let m23 = k.m33 + k.l2b * t.c3;
+        let m22 = k.m22_0 + 2.0 * k.l2b * t.c3;
+        let m = Matrix3::new(m11, 0.0, 0.0, 0.0, m22, m23, 0.0, m23, k.m33);
 
-    // Waist inertia: every body's inertia about the vertical, which swings with the pose.
-    let m11 = p.i1
-        + p.ia2 * t.c2 * t.c2
-        + (p.in2 + p.m2 * p.lc2 * p.lc2) * t.s2 * t.s2
-        + p.ia3 * t.c23 * t.c23
-        + p.in3 * t.s23 * t.s23
-        + p.m3 * r3 * r3
-        + mp * rp * rp;
-    let m22 = p.ij2
-        + p.ij3
-        + p.m2 * p.lc2 * p.lc2
-        + p.m3 * (p.l2 * p.l2 + p.lc3 * p.lc3 + 2.0 * p.l2 * p.lc3 * t.c3)
-        + mp * (p.l2 * p.l2 + p.l3 * p.l3 + 2.0 * p.l2 * p.l3 * t.c3);
-    let m23 = p.ij3
-        + p.m3 * (p.lc3 * p.lc3 + p.l2 * p.lc3 * t.c3)
-        + mp * (p.l3 * p.l3 + p.l2 * p.l3 * t.c3);
-    let m33 = p.ij3 + p.m3 * p.lc3 * p.lc3 + mp * p.l3 * p.l3;
+        // ∂/∂θ of s² is 2 s c and of c² is −2 s c; ∂(s2 s23)/∂θ2 = c2 s23 + s2 c23.
+        let d3 = 2.0 * (k.k23 - k.ia3) * t.s23 * t.c23 + 2.0 * k.l2b * t.s2 * t.c23;
+        let d2 = 2.0 * (k.k2 - k.ia2) * t.s2 * t.c2
+            + 2.0 * (k.k23 - k.ia3) * t.s23 * t.c23
+            + 2.0 * k.l2b * (t.c2 * t.s23 + t.s2 * t.c23);
+        (m, d2, d3, k.l2b * t.s3)
+    }
 
-    let m = Matrix3::new(m11, 0.0, 0.0, 0.0, m22, m23, 0.0, m23, m33);
+    /// g = −[0, g0 (a s2 + b s23), g0 b s23] = ∂V/∂θ with V = g0 Σ m z: the torque that holds
+    /// the pose (leaning to θ2 < 0 needs g2 > 0).
+    fn gravity_from(&self, t: &Trig) -> Vector3<f64> {
+        Vector3::new(
+            0.0,
+            -(self.g0a * t.s2 + self.g0b * t.s23),
+            -self.g0b * t.s23,
+        )
+    }
 
-    let d2 = 2.0 * k.a2 * t.s2 * t.c2
-        + 2.0 * k.a3 * t.s23 * t.c23
-        + 2.0 * p.m3 * r3 * (p.l2 * t.c2 + p.lc3 * t.c23)
-        + 2.0 * mp * rp * (p.l2 * t.c2 + p.l3 * t.c23);
-    let d3 =
-        2.0 * k.a3 * t.s23 * t.c23 + 2.0 * p.m3 * r3 * p.lc3 * t.c23 + 2.0 * mp * rp * p.l3 * t.c23;
-    let hh = p.l2 * k.b * t.s3;
-    (m, d2, d3, hh)
+    /// M(θ), c(θ, θ̇), g(θ) in one pass: the hot path of the plant (no allocation, one trig set).
+    pub fn evaluate(&self, theta: &Vector3<f64>, omega: &Vector3<f64>) -> ArmDynamics {
+        let t = Trig::new(theta);
+        let (m, d2, d3, hh) = self.mass_and_partials(&t);
+        ArmDynamics {
+            m,
+            c: coriolis_from(d2, d3, hh, omega),
+            g: self.gravity_from(&t),
+        }
+    }
+
+    /// g(θ) alone.
+    pub fn gravity(&self, theta: &Vector3<f64>) -> Vector3<f64> {
+        self.gravity_from(&Trig::new(theta))
+    }
 }
 
 /// c from the partials (§2 formula, the Christoffel sum written out).
@@ -126,33 +163,21 @@ fn coriolis_from(d2: f64, d3: f64, hh: f64, w: &Vector3<f64>) -> Vector3<f64> {
     )
 }
 
-/// g = −g0 [0, a s2 + b s23, b s23] = ∂V/∂θ with V = g0 Σ m z: the torque that holds the pose
-/// (leaning to θ2 < 0 needs g2 > 0).
-fn gravity_from(p: &ArmParams, t: &Trig, k: &Lumped) -> Vector3<f64> {
-    Vector3::new(0.0, -p.g0 * (k.a * t.s2 + k.b * t.s23), -p.g0 * k.b * t.s23)
-}
-
-/// M(θ), c(θ, θ̇), g(θ) in one pass: the hot path of the plant (no allocation, one trig set).
+/// M(θ), c(θ, θ̇), g(θ) in one pass (see [`ArmCoefficients::evaluate`] to reuse the constants).
 pub fn evaluate(
     p: &ArmParams,
     payload: f64,
     theta: &Vector3<f64>,
     omega: &Vector3<f64>,
 ) -> ArmDynamics {
-    let t = Trig::new(theta);
-    let k = Lumped::new(p, payload);
-    let (m, d2, d3, hh) = mass_and_partials(p, payload, &t, &k);
-    ArmDynamics {
-        m,
-        c: coriolis_from(d2, d3, hh, omega),
-        g: gravity_from(p, &t, &k),
-    }
+    ArmCoefficients::new(p, payload).evaluate(theta, omega)
 }
 
 /// M(θ): the link-side inertia matrix, symmetric positive definite.
 pub fn mass_matrix(p: &ArmParams, payload: f64, theta: &Vector3<f64>) -> Matrix3<f64> {
-    let t = Trig::new(theta);
-    mass_and_partials(p, payload, &t, &Lumped::new(p, payload)).0
+    ArmCoefficients::new(p, payload)
+        .mass_and_partials(&Trig::new(theta))
+        .0
 }
 
 /// c(θ, θ̇): Coriolis and centrifugal torque.
@@ -162,14 +187,13 @@ pub fn coriolis(
     theta: &Vector3<f64>,
     omega: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let t = Trig::new(theta);
-    let (_, d2, d3, hh) = mass_and_partials(p, payload, &t, &Lumped::new(p, payload));
+    let (_, d2, d3, hh) = ArmCoefficients::new(p, payload).mass_and_partials(&Trig::new(theta));
     coriolis_from(d2, d3, hh, omega)
 }
 
 /// g(θ): gravity torque (zero at the upright zero θ = 0).
 pub fn gravity(p: &ArmParams, payload: f64, theta: &Vector3<f64>) -> Vector3<f64> {
-    gravity_from(p, &Trig::new(theta), &Lumped::new(p, payload))
+    ArmCoefficients::new(p, payload).gravity(theta)
 }
 
 /// sinc x = sin x / x with sinc 0 = 1.
@@ -187,20 +211,20 @@ pub fn sinc(x: f64) -> f64 {
 
 /// Ĝ(θ) with g(θ) = Ĝ(θ) θ: the paper's factored gravity, used by the controller's nominal model.
 pub fn gravity_hat(p: &ArmParams, payload: f64, theta: &Vector3<f64>) -> Matrix3<f64> {
-    let k = Lumped::new(p, payload);
+    let k = ArmCoefficients::new(p, payload);
     let s2 = sinc(theta[1]);
     let s23 = sinc(theta[1] + theta[2]);
-    let g22 = -p.g0 * (k.a * s2 + k.b * s23);
-    let g23 = -p.g0 * k.b * s23;
+    let g22 = -(k.g0a * s2 + k.g0b * s23);
+    let g23 = -k.g0b * s23;
     Matrix3::new(0.0, 0.0, 0.0, 0.0, g22, g23, 0.0, g23, g23)
 }
 
 /// ∂g/∂θ: the gravity stiffness (symmetric, since g is the gradient of the potential).
 pub fn gravity_jacobian(p: &ArmParams, payload: f64, theta: &Vector3<f64>) -> Matrix3<f64> {
     let t = Trig::new(theta);
-    let k = Lumped::new(p, payload);
-    let j22 = -p.g0 * (k.a * t.c2 + k.b * t.c23);
-    let j23 = -p.g0 * k.b * t.c23;
+    let k = ArmCoefficients::new(p, payload);
+    let j22 = -(k.g0a * t.c2 + k.g0b * t.c23);
+    let j23 = -k.g0b * t.c23;
     Matrix3::new(0.0, 0.0, 0.0, 0.0, j22, j23, 0.0, j23, j23)
 }
 
@@ -215,8 +239,7 @@ pub fn christoffel(
     theta: &Vector3<f64>,
     omega: &Vector3<f64>,
 ) -> Matrix3<f64> {
-    let t = Trig::new(theta);
-    let (_, d2, d3, hh) = mass_and_partials(p, payload, &t, &Lumped::new(p, payload));
+    let (_, d2, d3, hh) = ArmCoefficients::new(p, payload).mass_and_partials(&Trig::new(theta));
     let (w1, w2, w3) = (omega[0], omega[1], omega[2]);
     // Non-zero symbols: Γ112 = Γ121 = d2/2, Γ113 = Γ131 = d3/2, Γ211 = −d2/2,
     // Γ223 = Γ232 = Γ233 = −hh, Γ311 = −d3/2, Γ322 = hh.

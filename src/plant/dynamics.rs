@@ -8,31 +8,93 @@
 
 use nalgebra::Vector3;
 
-use super::actuator::{flow_gain, spool_displacement};
-use super::arm::{evaluate, gravity, ArmDynamics};
+use super::actuator::{flow_gain_from, orifice_coefficient, spool_displacement};
+use super::arm::{gravity, ArmCoefficients, ArmDynamics};
 use super::linalg::solve_waist_decoupled;
-use super::params::PlantParams;
+use super::params::{ActuatorParams, PlantParams};
 use super::state::PlantState;
 
-/// θ̈m together with the arm terms it was computed from (shared by the public functions).
-fn acceleration_and_arm(p: &PlantParams, x: &PlantState) -> (Vector3<f64>, ArmDynamics) {
-    let a = &p.actuator;
-    let ng = a.ng;
-    let arm = evaluate(&p.arm, p.payload, &(x.theta_m * ng), &(x.omega_m * ng));
-    // Reflected inertia: the motor sees the link inertia divided by the gear ratio squared.
-    let lhs = arm.m * (ng * ng) + nalgebra::Matrix3::identity() * a.jm;
-    let cube = x.theta_m.map(|t| t * t * t);
-    let rhs = x.p_l * a.dm
-        - x.omega_m * a.bm
-        - x.theta_m * a.g_spring
-        - cube * a.gn
-        - (arm.c + arm.g) * ng;
-    (solve_waist_decoupled(&lhs, &rhs), arm)
+/// The right-hand side of one parameter set, with what does not depend on the state (the arm's
+/// coefficients, 4βe/Vt, Cd w / √ρ) computed once: build it once per step, evaluate it per RK4 stage.
+#[derive(Clone, Copy, Debug)]
+pub struct Dynamics {
+    arm: ArmCoefficients,
+    actuator: ActuatorParams,
+    /// 4βe/Vt: the hydraulic stiffness of the trapped oil per unit flow, Pa/m³.
+    four_beta_over_vt: f64,
+    /// Cd w / √ρ: the valve's flow gain per square root of pressure drop.
+    orifice: f64,
 }
 
-/// θ̈m: motor accelerations. No dependence on u: the valve changes ṖL, not θ̈m.
+impl Dynamics {
+    pub fn new(p: &PlantParams) -> Self {
+        Self {
+            arm: ArmCoefficients::new(&p.arm, p.payload),
+            actuator: p.actuator,
+            four_beta_over_vt: p.actuator.four_beta_over_vt(),
+            orifice: orifice_coefficient(&p.actuator),
+        }
+    }
+
+    /// θ̈m together with the arm terms it was computed from.
+    fn acceleration_and_arm(&self, x: &PlantState) -> (Vector3<f64>, ArmDynamics) {
+        let a = &self.actuator;
+        let ng = a.ng;
+        let arm = self.arm.evaluate(&(x.theta_m * ng), &(x.omega_m * ng));
+        // Reflected inertia: the motor sees the link inertia divided by the gear ratio squared.
+        let lhs = arm.m * (ng * ng) + nalgebra::Matrix3::identity() * a.jm;
+        let cube = x.theta_m.map(|t| t * t * t);
+        let rhs = x.p_l * a.dm
+            - x.omega_m * a.bm
+            - x.theta_m * a.g_spring
+            - cube * a.gn
+            - (arm.c + arm.g) * ng;
+        (solve_waist_decoupled(&lhs, &rhs), arm)
+    }
+
+    /// θ̈m: motor accelerations. No dependence on u: the valve changes ṖL, not θ̈m.
+    pub fn motor_acceleration(&self, x: &PlantState) -> Vector3<f64> {
+        self.acceleration_and_arm(x).0
+    }
+
+    /// θ̈m and the link torque T = M θ̈ + c + g (θ̈ = ng θ̈m) from one evaluation of the arm.
+    pub fn motor_acceleration_and_link_torque(
+        &self,
+        x: &PlantState,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let (alpha_m, arm) = self.acceleration_and_arm(x);
+        (
+            alpha_m,
+            arm.m * (alpha_m * self.actuator.ng) + arm.c + arm.g,
+        )
+    }
+
+    /// ṖL = (4βe/Vt)(Kq xv − Dm ωm − Kt PL) for the command `u` (V).
+    pub fn pressure_rate(&self, x: &PlantState, u: &Vector3<f64>) -> Vector3<f64> {
+        let a = &self.actuator;
+        Vector3::from_fn(|i, _| {
+            let xv = spool_displacement(a, u[i]);
+            let ql = flow_gain_from(self.orifice, a.ps, xv, x.p_l[i]) * xv;
+            self.four_beta_over_vt * (ql - a.dm * x.omega_m[i] - a.kt * x.p_l[i])
+        })
+    }
+
+    /// Time derivative of the state: (θ̇m, θ̈m, ṖL) in a [`PlantState`].
+    ///
+    /// If the inertia solve fails the θ̈m entries are non-finite; callers detect that with
+    /// `is_finite`.
+    pub fn derivatives(&self, x: &PlantState, u: &Vector3<f64>) -> PlantState {
+        PlantState {
+            theta_m: x.omega_m,
+            omega_m: self.motor_acceleration(x),
+            p_l: self.pressure_rate(x, u),
+        }
+    }
+}
+
+/// θ̈m: motor accelerations (see [`Dynamics`] to evaluate many states of one parameter set).
 pub fn motor_acceleration(p: &PlantParams, x: &PlantState) -> Vector3<f64> {
-    acceleration_and_arm(p, x).0
+    Dynamics::new(p).motor_acceleration(x)
 }
 
 /// T = M θ̈ + c + g with θ̈ = ng θ̈m: the link-side joint torques the actuators deliver, N m.
@@ -45,30 +107,17 @@ pub fn motor_acceleration_and_link_torque(
     p: &PlantParams,
     x: &PlantState,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    let (alpha_m, arm) = acceleration_and_arm(p, x);
-    (alpha_m, arm.m * (alpha_m * p.actuator.ng) + arm.c + arm.g)
+    Dynamics::new(p).motor_acceleration_and_link_torque(x)
 }
 
 /// ṖL = (4βe/Vt)(Kq xv − Dm ωm − Kt PL) for the command `u` (V).
 pub fn pressure_rate(p: &PlantParams, x: &PlantState, u: &Vector3<f64>) -> Vector3<f64> {
-    let a = &p.actuator;
-    let h = a.four_beta_over_vt();
-    Vector3::from_fn(|i, _| {
-        let xv = spool_displacement(a, u[i]);
-        let ql = flow_gain(a, xv, x.p_l[i]) * xv;
-        h * (ql - a.dm * x.omega_m[i] - a.kt * x.p_l[i])
-    })
+    Dynamics::new(p).pressure_rate(x, u)
 }
 
 /// Time derivative of the state: (θ̇m, θ̈m, ṖL) in a [`PlantState`].
-///
-/// If the inertia solve fails the θ̈m entries are NaN; callers detect that with `is_finite`.
 pub fn derivatives(p: &PlantParams, x: &PlantState, u: &Vector3<f64>) -> PlantState {
-    PlantState {
-        theta_m: x.omega_m,
-        omega_m: motor_acceleration(p, x),
-        p_l: pressure_rate(p, x, u),
-    }
+    Dynamics::new(p).derivatives(x, u)
 }
 
 /// §4 initial state: at rest at link angles θ0 with PL holding the arm,

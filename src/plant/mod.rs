@@ -20,11 +20,11 @@ mod simulator;
 pub use actuator::{flow_gain, pressure_saturated, spool_displacement, third_order, ThirdOrder};
 pub use arm::{
     christoffel, coriolis, evaluate, gravity, gravity_hat, gravity_jacobian, mass_matrix,
-    ArmDynamics,
+    ArmCoefficients, ArmDynamics,
 };
 pub use dynamics::{
     derivatives, equilibrium, link_torque, motor_acceleration, motor_acceleration_and_link_torque,
-    pressure_rate,
+    pressure_rate, Dynamics,
 };
 pub use integrator::{integrate, rk4_step, substep_count};
 pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};

@@ -5,7 +5,7 @@ use core::fmt;
 use nalgebra::Vector3;
 
 use super::actuator::{pressure_saturated, spool_displacement};
-use super::dynamics::{derivatives, equilibrium, link_torque, motor_acceleration, pressure_rate};
+use super::dynamics::{equilibrium, link_torque, motor_acceleration, Dynamics};
 use super::integrator::{integrate_from, substep_count};
 use super::params::{JointLimits, PlantParams};
 use super::state::PlantState;
@@ -105,16 +105,18 @@ impl Plant {
         let next = if h == 0.0 {
             self.state
         } else {
-            let p = self.params;
+            let dynamics = Dynamics::new(&self.params);
             let u = self.u;
             let f = |v: &nalgebra::SVector<f64, 9>| {
-                derivatives(&p, &PlantState::from_vector(v), &u).to_vector()
+                dynamics
+                    .derivatives(&PlantState::from_vector(v), &u)
+                    .to_vector()
             };
             let first_slope = alpha_m.map(|alpha_m| {
                 PlantState {
                     theta_m: self.state.omega_m,
                     omega_m: alpha_m,
-                    p_l: pressure_rate(&p, &self.state, &u),
+                    p_l: dynamics.pressure_rate(&self.state, &u),
                 }
                 .to_vector()
             });
