@@ -36,19 +36,19 @@ DIST = REPO / "dist"
 RUNNER = REPO / "target" / "release" / "hydro-pismc-run"
 
 # Rough hand count of one evaluation, from MODEL.md §2-§4 as the Rust code implements it
-# (src/plant: dense 3x3 M, c, g; valve/flow/continuity per joint; the 3x3 SPD solve). Each entry:
-# (flops, square roots, sines/cosines).
+# (src/plant: `Dynamics::derivatives` with its per-step constants prepared; M block-diagonal
+# since M12 = M13 = 0). Each entry: (flops, square roots, sines/cosines).
 FLOPS = {
     "theta, theta_dot from theta_m, omega_m (ng *)": (6, 0, 0),
-    "trig arguments, r3, rp, A2, A3, a, b": (18, 0, 5),
-    "M11, M22, M23, M33 (sec. 2)": (62, 0, 0),
-    "d2, d3, hh, c (sec. 2)": (52, 0, 1),
-    "g (sec. 2)": (6, 0, 0),
-    "valve, flow gain, sgn, clamp (sec. 3, x3)": (24, 3, 0),
+    "sin/cos of theta2, theta3; s23, c23 by angle addition": (6, 0, 4),
+    "M11, M22, M23, M33 from the arm coefficients (sec. 2)": (21, 0, 0),
+    "d2, d3, hh, c (sec. 2)": (44, 0, 0),
+    "g (sec. 2)": (5, 0, 0),
+    "valve, flow gain, sgn, clamp (sec. 3, x3)": (21, 3, 0),
     "continuity dPL/dt (sec. 3, x3)": (18, 0, 0),
-    "torque balance right side (sec. 4, x3)": (27, 0, 0),
-    "Jm I + ng^2 M (sec. 4)": (10, 0, 0),
-    "3x3 SPD solve (Cholesky + 2 triangular solves)": (28, 3, 0),
+    "torque balance right side (sec. 4, x3)": (33, 0, 0),
+    "Jm I + ng^2 M (sec. 4)": (8, 0, 0),
+    "waist division + 2x2 Cramer solve (sec. 4)": (12, 0, 0),
 }
 RHS_FLOPS = sum(v[0] for v in FLOPS.values())
 RHS_SQRT = sum(v[1] for v in FLOPS.values())
@@ -57,8 +57,9 @@ RHS_TRIG = sum(v[2] for v in FLOPS.values())
 # weighted sum (7 flops/state).
 RK4_FLOPS = 4 * RHS_FLOPS + 9 * (3 * 2 + 7)
 # The plant's doStep also recomputes its held outputs from one more arm evaluation: theta_m''
-# (an RHS less the three flow equations, 42 flops) and T = M theta'' + c + g (3x3 product, 21).
-PLANT_STEP_FLOPS = RK4_FLOPS + (RHS_FLOPS - 42) + 21
+# (an RHS less the three flow equations, 39 flops) and T = M theta'' + c + g (3x3 product, 21),
+# and prepares the per-step constants twice (arm coefficients, 4 beta_e/Vt, Cd w/sqrt(rho): ~35).
+PLANT_STEP_FLOPS = RK4_FLOPS + (RHS_FLOPS - 39) + 21 + 2 * 35
 # The controller's sample (sec. 7.2): septic reference (~45), X_d (9), A3 X_d and B3^-1 solve
 # (54 + 3 + 33), C Z - xi (6, C sparse) or dense (54), three 9-/3-norms (42), S (12),
 # (C Bbar)^-1 rho S (18 + 3), direction-preserving limit (~20), xi update (3x9 mat-vec + 6 = 60).
@@ -187,7 +188,8 @@ def main(argv: list[str] | None = None) -> int:
              "pismc_continuous, 10 kg) =="]
     c = fig.get("criterion_median_ns", {})
     if c:
-        rhs = c.get("derivatives")
+        rhs = c.get("Dynamics::derivatives (constants prepared)")
+        rhs_cold = c.get("derivatives")
         rk4 = c.get("Plant::step(1e-4, 1e-4)")
         ps = c.get("HydraulicManipulator doStep (h = 1e-4)")
         cs = c.get("PismcController doStep (continuous law)")
@@ -195,7 +197,8 @@ def main(argv: list[str] | None = None) -> int:
         lines += [
             "", "-- model and FMU steps (criterion, through the FMI layer, no C ABI) --",
             f"RHS (derivatives): {rhs:8.1f} ns; ~{RHS_FLOPS} flops + {RHS_SQRT} sqrt + {RHS_TRIG} sin/cos "
-            f"-> {rhs / RHS_FLOPS:.3f} ns/flop, {RHS_FLOPS / rhs:.2f} Gflop/s",
+            f"-> {rhs / RHS_FLOPS:.3f} ns/flop, {RHS_FLOPS / rhs:.2f} Gflop/s "
+            f"({rhs_cold:.1f} ns with the per-step constants computed in the call)",
             f"RK4 step (4 RHS): {rk4:8.1f} ns; ~{RK4_FLOPS} flops -> {RK4_FLOPS / rk4:.2f} Gflop/s "
             f"({rk4 / rhs:.2f} RHS)",
             f"HydraulicManipulator doStep: {ps:8.1f} ns; ~{PLANT_STEP_FLOPS} flops -> "

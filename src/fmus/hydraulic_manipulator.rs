@@ -55,11 +55,10 @@ impl HydraulicManipulator {
         }
     }
 
-    /// Updates the limit and clamp flags and logs where they change (once per excursion).
-    fn report_edges(&mut self, time: f64, log: &Logger) {
-        let plant = self.plant();
+    /// Updates the limit and clamp flags from the plant after a step and logs where they change
+    /// (once per excursion).
+    fn report_edges(&mut self, time: f64, plant: &Plant, saturated: [bool; 3], log: &Logger) {
         let excursion = plant.excursion(&JointLimits::default());
-        let saturated = plant.pressure_saturated();
         let theta = plant.theta();
         let omega = plant.omega();
         for i in 0..3 {
@@ -200,7 +199,8 @@ impl FmuModel for HydraulicManipulator {
         let (alpha_m, tau) = motor_acceleration_and_link_torque(&self.params, &self.state);
         self.alpha_m = alpha_m.into();
         self.tau = tau.into();
-        self.report_edges(start_time, log);
+        let plant = self.plant();
+        self.report_edges(start_time, &plant, plant.pressure_saturated(), log);
         Ok(())
     }
 
@@ -218,8 +218,8 @@ impl FmuModel for HydraulicManipulator {
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), String> {
         let mut plant = self.plant();
         let alpha_m = Vector3::from(self.alpha_m);
-        plant
-            .step_knowing(h, self.max_step, Some(alpha_m))
+        let (report, alpha_m, tau) = plant
+            .step_with_outputs(h, self.max_step, Some(alpha_m))
             .map_err(|e| {
                 format!(
                     "{e}: the state stays at t = {time}; inputs u = {:?} V",
@@ -227,7 +227,6 @@ impl FmuModel for HydraulicManipulator {
                 )
             })?;
         // The held outputs must be finite too: a state can stay finite while θ̈m overflows.
-        let (alpha_m, tau) = motor_acceleration_and_link_torque(&self.params, &plant.state);
         if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
             return Err(format!(
                 "the motor accelerations or link torques became non-finite (theta_m = {:?}); the state stays at t = {time}",
@@ -237,7 +236,7 @@ impl FmuModel for HydraulicManipulator {
         self.state = plant.state;
         self.alpha_m = alpha_m.into();
         self.tau = tau.into();
-        self.report_edges(time + h, log);
+        self.report_edges(time + h, &plant, report.pressure_saturated, log);
         Ok(())
     }
 

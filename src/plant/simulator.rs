@@ -94,6 +94,29 @@ impl Plant {
         max_step: f64,
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<StepReport, PlantError> {
+        self.advance(h, max_step, alpha_m).map(|(report, _)| report)
+    }
+
+    /// [`Plant::step_knowing`], also returning θ̈m and the link torque T at the new state (what
+    /// an FMU holds as outputs), from the same prepared [`Dynamics`].
+    pub fn step_with_outputs(
+        &mut self,
+        h: f64,
+        max_step: f64,
+        alpha_m: Option<Vector3<f64>>,
+    ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+        let (report, dynamics) = self.advance(h, max_step, alpha_m)?;
+        let (alpha_m, tau) = dynamics.motor_acceleration_and_link_torque(&self.state);
+        Ok((report, alpha_m, tau))
+    }
+
+    /// The step itself; also returns the prepared right-hand side for outputs at the new state.
+    fn advance(
+        &mut self,
+        h: f64,
+        max_step: f64,
+        alpha_m: Option<Vector3<f64>>,
+    ) -> Result<(StepReport, Dynamics), PlantError> {
         let valid = h.is_finite()
             && h >= 0.0
             && max_step.is_finite()
@@ -102,10 +125,10 @@ impl Plant {
         if !valid {
             return Err(PlantError::InvalidStep { h, max_step });
         }
+        let dynamics = Dynamics::new(&self.params);
         let next = if h == 0.0 {
             self.state
         } else {
-            let dynamics = Dynamics::new(&self.params);
             let u = self.u;
             let f = |v: &nalgebra::SVector<f64, 9>| {
                 dynamics
@@ -127,14 +150,15 @@ impl Plant {
             return Err(PlantError::NonFinite);
         }
         self.state = next;
-        Ok(StepReport {
+        let report = StepReport {
             pressure_saturated: self.pressure_saturated(),
             substeps: if h == 0.0 {
                 0
             } else {
                 substep_count(h, max_step)
             },
-        })
+        };
+        Ok((report, dynamics))
     }
 
     /// Per joint: the valve's square-root clamp is active at the current state and command.
