@@ -15,7 +15,8 @@
    (unzip + dlopen); its speed-up over fmpy.
 4. The numpy reference (``hydro_pismc.numpy_reference``): the same loop in plain numpy.
 
-Real and pass-through runs alternate, so a drift of the machine's speed hits both alike.
+Real and pass-through runs alternate, and each fmpy round is followed by a native run, so a drift
+of the machine's speed hits both sides of every ratio alike.
 """
 
 from __future__ import annotations
@@ -99,18 +100,26 @@ def criterion(benches=("plant", "fmu")) -> dict[str, float]:
 # -- 2. fmpy ------------------------------------------------------------------------------------
 
 
-def fmpy_loops(repeat: int, t_end: float = 4.0, h: float = 1e-4) -> dict:
+def fmpy_loops(repeat: int, runner: Path, t_end: float = 4.0, h: float = 1e-4) -> dict:
+    """fmpy on the real and pass-through pairs, each round followed by the native runner on the
+    real pair: speed-ups are per-round ratios, so a drift of the machine's speed (this one is a
+    shared VM) hits both sides of each ratio alike."""
     real = (DIST / "HydraulicManipulator.fmu", DIST / "PismcController.fmu")
     floor = (DIST / "PassThroughPlant.fmu", DIST / "PassThroughController.fmu")
     sc = Scenario(law="pismc_continuous", payload=10.0, h=h, t_end=t_end)
-    res = {"real": [], "floor": [], "real_in_fmu": [], "floor_in_fmu": []}
+    res = {"real": [], "floor": [], "real_in_fmu": [], "floor_in_fmu": [], "native_loop": [],
+           "speedup": []}
     run(*floor, Scenario(t_end=0.1))  # warm the import path and the page cache
     for i in range(repeat):
         for key, pair in (("floor", floor), ("real", real)):
             r = run(*pair, sc)
             res[key].append(r.wall_time_s)
             res[f"{key}_in_fmu"].append(r.fmu_time_s)
-        log(f"fmpy loop {i + 1}/{repeat}: real {res['real'][-1]:.3f} s, pass-through {res['floor'][-1]:.3f} s")
+        loop = native(runner, *real, repeat=5, t_end=t_end)["median_loop_s"]
+        res["native_loop"].append(loop)
+        res["speedup"].append(res["real"][-1] / loop)
+        log(f"round {i + 1}/{repeat}: fmpy real {res['real'][-1]:.3f} s, pass-through "
+            f"{res['floor'][-1]:.3f} s; native {loop * 1e3:.2f} ms = {res['speedup'][-1]:.1f}x")
     return {k: median(v) for k, v in res.items()}
 
 
@@ -180,7 +189,7 @@ def main(argv: list[str] | None = None) -> int:
     fig["native_real"] = native(runner, *real, repeat=max(args.repeat, 10))
     fig["native_floor"] = native(runner, *floor, repeat=max(args.repeat, 10))
     fig["native_command_s"] = native_single_process(runner, *real, repeat=args.repeat)
-    fig["fmpy"] = fmpy_loops(args.repeat)
+    fig["fmpy"] = fmpy_loops(args.repeat, runner)
     fig["numpy_s"] = numpy_loop(args.numpy_repeat)
 
     # -- report ---------------------------------------------------------------------------------
@@ -222,7 +231,8 @@ def main(argv: list[str] | None = None) -> int:
         f"= {nf['median_loop_s'] / 40000 * 1e9:.0f} ns per step for 6 FMI calls (the layer's + C ABI's floor)",
         f"goal 4 s in < 40 ms: {'met' if nr['median_init_and_loop_s'] < 0.040 else 'NOT met'} "
         f"({4.0 / nr['median_init_and_loop_s']:.0f}x real time incl. init)",
-        f"speed-up over fmpy: {f['real'] / nr['median_loop_s']:.1f}x (loops), "
+        f"speed-up over fmpy: {f['speedup']:.1f}x (loops; median of per-round ratios, native "
+        f"{f['native_loop'] * 1e3:.2f} ms in those rounds), "
         f"{f['real'] / nr['median_init_and_loop_s']:.1f}x (with init), "
         f"{f['real'] / fig['native_command_s']:.1f}x (whole command incl. process start and load) (goal >= 20x)",
         "", "-- numpy reference (hydro_pismc.numpy_reference) --",

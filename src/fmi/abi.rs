@@ -13,15 +13,36 @@ use fmi_sys::fmi2::*;
 use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// Marks a live instance; cleared on free so a stale handle is recognised, not trusted.
-const MAGIC: u64 = 0x4859_4452_4f46_4d55; // "HYDROFMU"
+/// "HYDROFMU": the family part of every handle's marker.
+const MAGIC: u64 = 0x4859_4452_4f46_4d55;
+
+/// The marker of a live instance of the model with this GUID: [`MAGIC`] mixed with the GUID's
+/// FNV-1a hash, so a handle of another FMU of this family loaded in the same process is
+/// recognised as foreign, not trusted. Cleared on free, so a stale handle is refused too.
+const fn marker(guid: &str) -> u64 {
+    let bytes = guid.as_bytes();
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut i = 0;
+    while i < bytes.len() {
+        hash = (hash ^ bytes[i] as u64).wrapping_mul(0x0100_0000_01b3);
+        i += 1;
+    }
+    MAGIC ^ hash
+}
 
 /// A larger array count than this cannot be a real request and is refused before it is read.
 const MAX_COUNT: usize = 1 << 20;
 
+/// What an `fmi2Component` points to. `repr(C)` puts the marker first, at offset 0 for every
+/// model, so it can be read before the pointer is trusted to be a `Handle<M>`.
+#[repr(C)]
 pub struct Handle<M: FmuModel> {
     magic: u64,
     pub instance: Instance<M>,
+}
+
+impl<M: FmuModel> Handle<M> {
+    const MARKER: u64 = marker(M::GUID);
 }
 
 pub const TYPES_PLATFORM: &CStr = c"default";
@@ -49,8 +70,12 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
 /// # Safety
 /// `c` must be NULL or a pointer this library returned from `fmi2Instantiate` for `M`.
 unsafe fn handle<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Handle<M>> {
-    let h = (c as *mut Handle<M>).as_mut()?;
-    (h.magic == MAGIC).then_some(h)
+    if c.is_null() {
+        return None;
+    }
+    // Only the first word is read until it proves that `c` is a live Handle<M>.
+    let marker = (c as *const u64).read_unaligned();
+    (marker == Handle::<M>::MARKER).then(|| &mut *(c as *mut Handle<M>))
 }
 
 /// Runs `f` on the instance behind `c`, catching panics and mapping the result to a status.
@@ -169,7 +194,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             }
         }
         let handle = Box::new(Handle {
-            magic: MAGIC,
+            magic: Handle::<M>::MARKER,
             instance: Instance::<M>::new(log),
         });
         Box::into_raw(handle) as fmi2Component

@@ -15,6 +15,7 @@ REPO = TESTS.parent
 PLANT = REPO / "dist" / "HydraulicManipulator.fmu"
 CONTROLLER = REPO / "dist" / "PismcController.fmu"
 FMUS = (PLANT, CONTROLLER)
+PASS_THROUGH = (REPO / "dist" / "PassThroughPlant.fmu", REPO / "dist" / "PassThroughController.fmu")
 
 
 @dataclass

@@ -454,8 +454,10 @@ def foreign_handles(lib: Library, other: Library) -> list[dict]:
     return out
 
 
-def run(fmus: list[str]) -> list[dict]:
+def run(fmus: list[str], foreign_only: bool = False) -> list[dict]:
     libs = [Library.open(p) for p in fmus]
+    if foreign_only:
+        return [r for lib in libs for other in libs if other is not lib for r in foreign_handles(lib, other)]
     results = []
     for lib in libs:
         prof = profile(lib)
@@ -473,8 +475,10 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("fmus", nargs="+")
     ap.add_argument("--json", help="write every case here")
+    ap.add_argument("--foreign-only", action="store_true",
+                    help="only each FMU's functions on the other FMUs' live components")
     args = ap.parse_args(argv)
-    results = run(args.fmus)
+    results = run(args.fmus, foreign_only=args.foreign_only)
     failed = [r for r in results if not r["ok"]]
     for r in failed:
         print(f"FAIL {r['fmu']} | {r['state']} | {r['function']}: {r.get('why', r)}", file=sys.stderr)

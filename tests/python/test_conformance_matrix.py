@@ -12,7 +12,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from conformance import table  # noqa: E402
 from conformance.capi import FUNCTIONS  # noqa: E402
-from conformance.child import FMUS, require_fmus, run_module  # noqa: E402
+from conformance.child import FMUS, PASS_THROUGH, require_fmus, run_module  # noqa: E402
 
 
 def test_call_sequence_matrix(tmp_path):
@@ -36,3 +36,19 @@ def test_call_sequence_matrix(tmp_path):
 
 def test_table_covers_the_whole_api():
     assert set(table.ALLOWED) == set(FUNCTIONS) and len(FUNCTIONS) == 34
+
+
+def test_every_fmu_of_the_family_refuses_the_others_components(tmp_path):
+    """All four FMUs in one process, each called with the others' live components: the
+    pass-through pair has the real FMUs' variables, so only the per-model handle marker can tell
+    their instances apart."""
+    require_fmus()
+    out = tmp_path / "foreign.json"
+    r = run_module("conformance.matrix", *FMUS, *PASS_THROUGH, "--foreign-only", "--json", out, timeout=300)
+    assert not r.crashed, f"the run crashed ({r.describe()}): {r.stderr[-3000:]}"
+    cases = json.loads(out.read_text())
+    failed = [c for c in cases if not c["ok"]]
+    assert not failed, "\n".join(f"{c['fmu']} | {c['state']} | {c['function']}: {c['got']}" for c in failed[:40])
+    assert {c["fmu"] for c in cases} == {"HydraulicManipulator", "PismcController", "PassThroughPlant",
+                                        "PassThroughController"}
+    assert len(cases) >= 4 * 3 * 20
