@@ -320,15 +320,19 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
          \x20       ValueType::Boolean => &BOOLEAN_INDEX,\n\
          \x20   }};\n\
          \x20   let index = *by_reference.get(usize::try_from(vr).ok()?)?;\n\
-         \x20   VARIABLES.get(usize::from(index))\n}}\n",
+         \x20   VARIABLES.get(usize::from(index))\n}}\n\n\
+         /// The name of the Real variable with this value reference (\"\" if there is none).\n\
+         #[allow(dead_code)]\n\
+         pub fn real_name(vr: u32) -> &'static str {{\n\
+         \x20   lookup(ValueType::Real, vr).map_or(\"\", |v| v.name)\n}}\n",
         path.display(),
         md.co_simulation.model_identifier,
         md.guid
     );
     for api in ["Real", "Integer", "Boolean"] {
-        let members = dense_index.get(api).map_or(&[][..], Vec::as_slice);
-        let mut by_vr = vec![u16::MAX; members.iter().map(|m| m.0 as usize + 1).max().unwrap_or(0)];
-        for &(vr, index) in members {
+        let indexed = dense_index.get(api).map_or(&[][..], Vec::as_slice);
+        let mut by_vr = vec![u16::MAX; indexed.iter().map(|m| m.0 as usize + 1).max().unwrap_or(0)];
+        for &(vr, index) in indexed {
             by_vr[vr as usize] = u16::try_from(index).expect("fewer than 65535 variables");
         }
         writeln!(
@@ -340,8 +344,7 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
             by_vr.len()
         )
         .expect("write");
-    }
-    for api in ["Real", "Integer", "Boolean"] {
+
         let of_type: Vec<_> = variants.iter().filter(|((a, _), _)| *a == api).collect();
         writeln!(
             code,

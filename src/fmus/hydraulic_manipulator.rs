@@ -25,10 +25,6 @@ use vars::{Boolean, Real};
 const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::THETA0_LEN == 3);
 const _: () = assert!(vars::LIMITEXCURSION_LEN == 3 && vars::PRESSURESATURATED_LEN == 3);
 
-fn name_of(vr: u32) -> &'static str {
-    vars::lookup(crate::fmi::variables::ValueType::Real, vr).map_or("", |v| v.name)
-}
-
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct HydraulicManipulator {
     params: PlantParams,
@@ -129,7 +125,7 @@ impl FmuModel for HydraulicManipulator {
             Real::Theta0(i) => self.theta0[i],
             Real::IntegratorMaxStep => self.max_step,
             Real::Payload | PHYSICAL_PARAMETERS!() => {
-                self.params.get(name_of(vr)).unwrap_or(f64::NAN)
+                self.params.get(vars::real_name(vr)).unwrap_or(f64::NAN)
             }
         }
     }
@@ -143,7 +139,7 @@ impl FmuModel for HydraulicManipulator {
             Real::Theta0(i) => self.theta0[i] = value,
             Real::IntegratorMaxStep => self.max_step = value,
             Real::Payload | PHYSICAL_PARAMETERS!() => {
-                if let Some(slot) = self.params.slot_mut(name_of(vr)) {
+                if let Some(slot) = self.params.slot_mut(vars::real_name(vr)) {
                     *slot = value;
                 }
             }
@@ -171,7 +167,7 @@ impl FmuModel for HydraulicManipulator {
         if matches!(Real::from_value_reference(vr), Some(Real::U(_)) | None) {
             return Ok(());
         }
-        let name = name_of(vr);
+        let name = vars::real_name(vr);
         let positive = PlantParams::must_be_positive(name) || name == "integrator.max_step";
         if positive && value <= 0.0 {
             return Err(format!("{name} = {value} must be > 0"));

@@ -97,10 +97,6 @@ pub struct PismcController {
     e: [f64; 3],
 }
 
-fn name_of(vr: u32) -> &'static str {
-    vars::lookup(crate::fmi::variables::ValueType::Real, vr).map_or("", |v| v.name)
-}
-
 impl PismcController {
     fn reference(&self, time: f64) -> Reference {
         if self.external_reference {
@@ -308,7 +304,7 @@ impl FmuModel for PismcController {
             Real::BetaS => cert.map_or(0.0, |c| c.beta_s),
             Real::GammaMin(i) => cert.map_or(0.0, |c| c.gamma_min[i]),
             Real::GammaEffective(i) => self.gamma_effective[i],
-            PHYSICAL_PARAMETERS!() => self.params.get(name_of(vr)).unwrap_or(f64::NAN),
+            PHYSICAL_PARAMETERS!() => self.params.get(vars::real_name(vr)).unwrap_or(f64::NAN),
         }
     }
 
@@ -336,7 +332,7 @@ impl FmuModel for PismcController {
             Real::ThetaGoal(i) => &mut self.trajectory.goal[i],
             Real::MoveTime => &mut self.trajectory.move_time,
             Real::IjcPayload => &mut self.ijc_payload,
-            PHYSICAL_PARAMETERS!() => match self.params.slot_mut(name_of(vr)) {
+            PHYSICAL_PARAMETERS!() => match self.params.slot_mut(vars::real_name(vr)) {
                 Some(slot) => slot,
                 None => return,
             },
@@ -398,7 +394,7 @@ impl FmuModel for PismcController {
         if !matches!(Real::from_value_reference(vr), Some(PHYSICAL_PARAMETERS!())) {
             return Ok(());
         }
-        let name = name_of(vr);
+        let name = vars::real_name(vr);
         if PlantParams::must_be_positive(name) && value <= 0.0 {
             return Err(format!("{name} = {value} must be > 0"));
         }
