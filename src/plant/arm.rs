@@ -120,9 +120,11 @@ impl ArmCoefficients {
         let m = Matrix3::new(m11, 0.0, 0.0, 0.0, m22, m23, 0.0, m23, k.m33);
 
         // ∂/∂θ of s² is 2 s c and of c² is −2 s c; ∂(s2 s23)/∂θ2 = c2 s23 + s2 c23.
-        let d3 = 2.0 * (k.k23 - k.ia3) * t.s23 * t.c23 + 2.0 * k.l2b * t.s2 * t.c23;
+        // The forearm's swing term depends on θ2 + θ3, so it is in both partials.
+        let forearm = 2.0 * (k.k23 - k.ia3) * t.s23 * t.c23;
+        let d3 = forearm + 2.0 * k.l2b * t.s2 * t.c23;
         let d2 = 2.0 * (k.k2 - k.ia2) * t.s2 * t.c2
-            + 2.0 * (k.k23 - k.ia3) * t.s23 * t.c23
+            + forearm
             + 2.0 * k.l2b * (t.c2 * t.s23 + t.s2 * t.c23);
         (m, d2, d3, k.l2b * t.s3)
     }
