@@ -97,11 +97,13 @@ pub fn desired_state(
     alpha: &Vector3<f64>,
     ng: f64,
 ) -> State9 {
+    // One division, nine products: the controller's sample is short of divider throughput.
+    let inv_ng = 1.0 / ng;
     let mut x = State9::zeros();
     for i in 0..3 {
-        x[idx(i, 0)] = theta[i] / ng;
-        x[idx(i, 1)] = omega[i] / ng;
-        x[idx(i, 2)] = alpha[i] / ng;
+        x[idx(i, 0)] = theta[i] * inv_ng;
+        x[idx(i, 1)] = omega[i] * inv_ng;
+        x[idx(i, 2)] = alpha[i] * inv_ng;
     }
     x
 }

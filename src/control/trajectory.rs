@@ -60,14 +60,15 @@ impl SepticMove {
     }
 
     pub fn at(&self, time: f64) -> Reference {
-        let big_t = self.move_time;
-        let [s, ds, dds, ddds] = Self::blend(time / big_t);
+        // One division: d/dt = (1/T) d/dτ, applied once per derivative.
+        let rate = 1.0 / self.move_time;
+        let [s, ds, dds, ddds] = Self::blend(time * rate);
         let delta = Vector3::from(self.goal) - Vector3::from(self.start);
         Reference {
             theta: Vector3::from(self.start) + delta * s,
-            omega: delta * (ds / big_t),
-            alpha: delta * (dds / (big_t * big_t)),
-            jerk: delta * (ddds / (big_t * big_t * big_t)),
+            omega: delta * (ds * rate),
+            alpha: delta * (dds * (rate * rate)),
+            jerk: delta * (ddds * (rate * rate * rate)),
         }
     }
 }

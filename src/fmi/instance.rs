@@ -33,6 +33,31 @@ pub struct Instance<M: FmuModel> {
     pub(crate) fmu_states: Vec<usize>,
 }
 
+/// The refusal of a value reference no variable of that type has (off the per-value path).
+#[cold]
+#[inline(never)]
+fn unknown_reference<M: FmuModel>(function: &str, value_type: ValueType, vr: u32) -> Failure {
+    format!(
+        "{function}: unknown value reference {vr} (no {value_type:?} variable of {} has it)",
+        M::MODEL_IDENTIFIER
+    )
+}
+
+#[cold]
+#[inline(never)]
+fn not_settable(function: &str, var: &Variable, state: FmiState) -> Failure {
+    format!(
+        "{function}: {} ({:?}, {:?}) cannot be set in state {state:?}",
+        var.name, var.causality, var.variability
+    )
+}
+
+#[cold]
+#[inline(never)]
+fn refused(function: &str, reason: String) -> Failure {
+    format!("{function}: {reason}; the value is unchanged")
+}
+
 impl<M: FmuModel> Instance<M> {
     /// A new instance with every variable at its XML start value.
     pub fn new(log: Logger) -> Self {
@@ -182,15 +207,11 @@ impl<M: FmuModel> Instance<M> {
         vr: u32,
         function: &str,
     ) -> Result<&'static Variable, Failure> {
-        M::lookup(value_type, vr).ok_or_else(|| {
-            format!(
-                "{function}: unknown value reference {vr} (no {value_type:?} variable of {} has it)",
-                M::MODEL_IDENTIFIER
-            )
-        })
+        M::lookup(value_type, vr).ok_or_else(|| unknown_reference::<M>(function, value_type, vr))
     }
 
-    /// Validates every reference before writing any output.
+    /// Refuses the call at the first unknown reference (the outputs are then undefined, as the
+    /// standard has it for fmi2Error).
     fn get_values<T>(
         &self,
         value_type: ValueType,
@@ -200,9 +221,6 @@ impl<M: FmuModel> Instance<M> {
         get: impl Fn(&M, u32) -> T,
     ) -> Result<(), Failure> {
         self.require(Call::Get, function)?;
-        for &vr in vrs {
-            self.lookup(value_type, vr, function)?;
-        }
         // In initialization mode the initial unknowns are what exitInitializationMode would
         // compute from the values set so far (FMI 2.0 §3.2.3): compute them on a copy.
         let preview;
@@ -215,6 +233,9 @@ impl<M: FmuModel> Instance<M> {
             &self.model
         };
         for (o, &vr) in out.iter_mut().zip(vrs) {
+            if M::lookup(value_type, vr).is_none() {
+                return Err(unknown_reference::<M>(function, value_type, vr));
+            }
             *o = get(model, vr);
         }
         Ok(())
@@ -259,14 +280,15 @@ impl<M: FmuModel> Instance<M> {
         for (&vr, &value) in vrs.iter().zip(values) {
             let var = self.lookup(value_type, vr, function)?;
             if !var.settable_in(self.state) {
-                return Err(format!(
-                    "{function}: {} ({:?}, {:?}) cannot be set in state {:?}",
-                    var.name, var.causality, var.variability, self.state
-                ));
+                return Err(not_settable(function, var, self.state));
             }
-            var.check_range(value.into().0)
-                .and_then(|()| check(&self.model, vr, value))
-                .map_err(|e| format!("{function}: {e}; the value is unchanged"))?;
+            let number = value.into().0;
+            if !var.in_range(number) {
+                return Err(refused(function, var.range_error(number)));
+            }
+            if let Err(e) = check(&self.model, vr, value) {
+                return Err(refused(function, e));
+            }
         }
         for (&vr, &value) in vrs.iter().zip(values) {
             set(&mut self.model, vr, value);

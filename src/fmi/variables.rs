@@ -78,15 +78,30 @@ impl Variable {
 
     /// Is `value` acceptable for this variable: finite, and inside [min, max]?
     pub fn check_range(&self, value: f64) -> Result<(), String> {
-        if !value.is_finite() {
-            return Err(format!("{} = {value} is not a finite number", self.name));
+        if self.in_range(value) {
+            Ok(())
+        } else {
+            Err(self.range_error(value))
         }
-        if value < self.min || value > self.max {
-            return Err(format!(
+    }
+
+    /// [`Variable::check_range`] as a test, for the per-value path of fmi2SetXXX.
+    #[inline]
+    pub fn in_range(&self, value: f64) -> bool {
+        value.is_finite() && value >= self.min && value <= self.max
+    }
+
+    /// Why `value` is refused (it is not finite or outside [min, max]).
+    #[cold]
+    #[inline(never)]
+    pub fn range_error(&self, value: f64) -> String {
+        if !value.is_finite() {
+            format!("{} = {value} is not a finite number", self.name)
+        } else {
+            format!(
                 "{} = {value} is outside its range [{}, {}]",
                 self.name, self.min, self.max
-            ));
+            )
         }
-        Ok(())
     }
 }

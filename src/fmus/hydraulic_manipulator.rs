@@ -89,6 +89,22 @@ impl HydraulicManipulator {
     }
 }
 
+/// A physical parameter's value by name: off the per-step path (a name match), so kept out of
+/// line to let the output getters inline.
+#[cold]
+#[inline(never)]
+fn parameter(params: &PlantParams, vr: u32) -> f64 {
+    params.get(vars::real_name(vr)).unwrap_or(f64::NAN)
+}
+
+#[cold]
+#[inline(never)]
+fn set_parameter(params: &mut PlantParams, vr: u32, value: f64) {
+    if let Some(slot) = params.slot_mut(vars::real_name(vr)) {
+        *slot = value;
+    }
+}
+
 impl FmuModel for HydraulicManipulator {
     crate::generated_metadata!(vars);
 
@@ -107,6 +123,7 @@ impl FmuModel for HydraulicManipulator {
         }
     }
 
+    #[inline]
     fn get_real(&self, vr: u32) -> f64 {
         let ng = self.params.actuator.ng;
         let x = &self.state;
@@ -124,12 +141,11 @@ impl FmuModel for HydraulicManipulator {
             Real::Tau(i) => self.tau[i],
             Real::Theta0(i) => self.theta0[i],
             Real::IntegratorMaxStep => self.max_step,
-            Real::Payload | PHYSICAL_PARAMETERS!() => {
-                self.params.get(vars::real_name(vr)).unwrap_or(f64::NAN)
-            }
+            Real::Payload | PHYSICAL_PARAMETERS!() => parameter(&self.params, vr),
         }
     }
 
+    #[inline]
     fn set_real(&mut self, vr: u32, value: f64) {
         let Some(var) = Real::from_value_reference(vr) else {
             return;
@@ -138,11 +154,7 @@ impl FmuModel for HydraulicManipulator {
             Real::U(i) => self.u[i] = value,
             Real::Theta0(i) => self.theta0[i] = value,
             Real::IntegratorMaxStep => self.max_step = value,
-            Real::Payload | PHYSICAL_PARAMETERS!() => {
-                if let Some(slot) = self.params.slot_mut(vars::real_name(vr)) {
-                    *slot = value;
-                }
-            }
+            Real::Payload | PHYSICAL_PARAMETERS!() => set_parameter(&mut self.params, vr, value),
             // Outputs are never settable; the layer refuses them before we get here.
             Real::ThetaM(_)
             | Real::OmegaM(_)
@@ -162,6 +174,7 @@ impl FmuModel for HydraulicManipulator {
         }
     }
 
+    #[inline]
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
         // Only parameters have a rule beyond [min, max]; the inputs u skip the name match.
         if matches!(Real::from_value_reference(vr), Some(Real::U(_)) | None) {

@@ -143,7 +143,7 @@ impl PismcController {
             x[3 * i + 2] = self.alpha_m[i];
         }
         let x_d = desired_state(&r.theta, &r.omega, &r.alpha, ng);
-        let jerk_m = r.jerk / ng;
+        let jerk_m = r.jerk * (1.0 / ng);
         let mut xi = Vector3::from(self.xi);
         let (u, sigma) = match self.law {
             Law::PismcContinuous | Law::PismcSign => {
@@ -235,6 +235,22 @@ impl PismcController {
     }
 }
 
+/// A physical parameter of the controller's plant model by name: off the per-step path (a name
+/// match), so kept out of line to let the input setters and output getters inline.
+#[cold]
+#[inline(never)]
+fn parameter(params: &PlantParams, vr: u32) -> f64 {
+    params.get(vars::real_name(vr)).unwrap_or(f64::NAN)
+}
+
+#[cold]
+#[inline(never)]
+fn set_parameter(params: &mut PlantParams, vr: u32, value: f64) {
+    if let Some(slot) = params.slot_mut(vars::real_name(vr)) {
+        *slot = value;
+    }
+}
+
 impl FmuModel for PismcController {
     crate::generated_metadata!(vars);
 
@@ -271,11 +287,12 @@ impl FmuModel for PismcController {
         }
     }
 
+    #[inline]
     fn get_real(&self, vr: u32) -> f64 {
         let Some(var) = Real::from_value_reference(vr) else {
             return f64::NAN;
         };
-        let cert = self.design.as_ref().map(|d| d.certificate);
+        let cert = || self.design.as_ref().map(|d| &d.certificate);
         match var {
             Real::ThetaM(i) => self.theta_m[i],
             Real::OmegaM(i) => self.omega_m[i],
@@ -300,14 +317,15 @@ impl FmuModel for PismcController {
             Real::ThetaGoal(i) => self.trajectory.goal[i],
             Real::MoveTime => self.trajectory.move_time,
             Real::IjcPayload => self.ijc_payload,
-            Real::Alpha => cert.map_or(0.0, |c| c.alpha),
-            Real::BetaS => cert.map_or(0.0, |c| c.beta_s),
-            Real::GammaMin(i) => cert.map_or(0.0, |c| c.gamma_min[i]),
+            Real::Alpha => cert().map_or(0.0, |c| c.alpha),
+            Real::BetaS => cert().map_or(0.0, |c| c.beta_s),
+            Real::GammaMin(i) => cert().map_or(0.0, |c| c.gamma_min[i]),
             Real::GammaEffective(i) => self.gamma_effective[i],
-            PHYSICAL_PARAMETERS!() => self.params.get(vars::real_name(vr)).unwrap_or(f64::NAN),
+            PHYSICAL_PARAMETERS!() => parameter(&self.params, vr),
         }
     }
 
+    #[inline]
     fn set_real(&mut self, vr: u32, value: f64) {
         let Some(var) = Real::from_value_reference(vr) else {
             return;
@@ -332,10 +350,7 @@ impl FmuModel for PismcController {
             Real::ThetaGoal(i) => &mut self.trajectory.goal[i],
             Real::MoveTime => &mut self.trajectory.move_time,
             Real::IjcPayload => &mut self.ijc_payload,
-            PHYSICAL_PARAMETERS!() => match self.params.slot_mut(vars::real_name(vr)) {
-                Some(slot) => slot,
-                None => return,
-            },
+            PHYSICAL_PARAMETERS!() => return set_parameter(&mut self.params, vr, value),
             // Outputs and calculated parameters: the layer never lets a caller set them.
             Real::U(_)
             | Real::Sigma(_)
@@ -389,6 +404,7 @@ impl FmuModel for PismcController {
         *slot = value;
     }
 
+    #[inline]
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
         // Only physical parameters have a rule beyond [min, max]; inputs skip the name match.
         if !matches!(Real::from_value_reference(vr), Some(PHYSICAL_PARAMETERS!())) {
