@@ -275,13 +275,15 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
         writeln!(
             table,
             "    Variable {{ name: {:?}, value_reference: {}, value_type: ValueType::{api}, \
-             causality: Causality::{}, variability: Variability::{}, initial: Initial::{}, \
-             start: {start}, min: {min}, max: {max} }},",
+             causality: Causality::{causality}, variability: Variability::{variability}, \
+             initial: Initial::{initial}, \
+             start: {start}, min: {min}, max: {max}, settable: Variable::settable_states(\
+             Causality::{causality}, Variability::{variability}, Initial::{initial}) }},",
             v.name,
             v.value_reference,
-            variant_name(causality),
-            variant_name(variability),
-            variant_name(initial),
+            causality = variant_name(causality),
+            variability = variant_name(variability),
+            initial = variant_name(initial),
         )
         .expect("write to String");
         assert!(

@@ -52,28 +52,45 @@ pub struct Variable {
     /// Bounds from the XML (or the type's range); a value outside is rejected.
     pub min: f64,
     pub max: f64,
+    /// [`Variable::settable_states`] of this variable's causality, variability and initial.
+    pub settable: u8,
+}
+
+/// The bit of `state` in [`Variable::settable`].
+const fn state_bit(state: FmiState) -> u8 {
+    1 << state as u8
 }
 
 impl Variable {
     /// May `fmi2SetXXX` write this variable in `state`? (FMI 2.0 §2.2.7 and §4.2.4.)
+    #[inline]
     pub fn settable_in(&self, state: FmiState) -> bool {
-        let input = self.causality == Causality::Input;
-        match state {
-            FmiState::Instantiated => {
-                self.variability != Variability::Constant
-                    && (input || matches!(self.initial, Initial::Exact | Initial::Approx))
-            }
-            FmiState::InitializationMode => {
-                self.variability != Variability::Constant
-                    && (input || self.initial == Initial::Exact)
-            }
-            FmiState::StepComplete => {
-                input
-                    || (self.causality == Causality::Parameter
-                        && self.variability == Variability::Tunable)
-            }
-            _ => false,
+        self.settable & state_bit(state) != 0
+    }
+
+    /// The states in which `fmi2SetXXX` may write a variable of this kind, one bit per
+    /// [`FmiState`]: build.rs stores it in every generated [`Variable`], so the per-value check
+    /// of fmi2SetXXX is one bit test.
+    pub const fn settable_states(
+        causality: Causality,
+        variability: Variability,
+        initial: Initial,
+    ) -> u8 {
+        let input = matches!(causality, Causality::Input);
+        let constant = matches!(variability, Variability::Constant);
+        let mut mask = 0;
+        if !constant && (input || matches!(initial, Initial::Exact | Initial::Approx)) {
+            mask |= state_bit(FmiState::Instantiated);
         }
+        if !constant && (input || matches!(initial, Initial::Exact)) {
+            mask |= state_bit(FmiState::InitializationMode);
+        }
+        let tunable_parameter = matches!(causality, Causality::Parameter)
+            && matches!(variability, Variability::Tunable);
+        if input || tunable_parameter {
+            mask |= state_bit(FmiState::StepComplete);
+        }
+        mask
     }
 
     /// Is `value` acceptable for this variable: finite, and inside [min, max]?
@@ -103,5 +120,75 @@ impl Variable {
                 self.name, self.min, self.max
             )
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn states(c: Causality, v: Variability, i: Initial) -> Vec<FmiState> {
+        let var = Variable {
+            name: "x",
+            value_reference: 0,
+            value_type: ValueType::Real,
+            causality: c,
+            variability: v,
+            initial: i,
+            start: Some(0.0),
+            min: f64::NEG_INFINITY,
+            max: f64::INFINITY,
+            settable: Variable::settable_states(c, v, i),
+        };
+        [
+            FmiState::Instantiated,
+            FmiState::InitializationMode,
+            FmiState::StepComplete,
+            FmiState::StepFailed,
+            FmiState::Terminated,
+            FmiState::Error,
+        ]
+        .into_iter()
+        .filter(|&s| var.settable_in(s))
+        .collect()
+    }
+
+    /// The fmi2SetXXX rows of FMI 2.0 §4.2.4's state table for the kinds of variable our XMLs use.
+    #[test]
+    fn settable_states_follow_the_standard() {
+        use FmiState::*;
+        let all = vec![Instantiated, InitializationMode, StepComplete];
+        let before_end_of_init = vec![Instantiated, InitializationMode];
+        let c = |c, v, i| states(c, v, i);
+        assert_eq!(
+            c(Causality::Input, Variability::Continuous, Initial::None),
+            all
+        );
+        assert_eq!(
+            c(Causality::Parameter, Variability::Tunable, Initial::Exact),
+            all
+        );
+        assert_eq!(
+            c(Causality::Parameter, Variability::Fixed, Initial::Exact),
+            before_end_of_init
+        );
+        // initial = approx: only before initialization mode (an iteration start value).
+        assert_eq!(
+            c(Causality::Local, Variability::Continuous, Initial::Approx),
+            vec![Instantiated]
+        );
+        assert!(c(
+            Causality::Output,
+            Variability::Continuous,
+            Initial::Calculated
+        )
+        .is_empty());
+        assert!(c(
+            Causality::CalculatedParameter,
+            Variability::Fixed,
+            Initial::Calculated
+        )
+        .is_empty());
+        assert!(c(Causality::Parameter, Variability::Constant, Initial::Exact).is_empty());
     }
 }
