@@ -186,15 +186,18 @@ fn single(opts: &Options) -> Result<(), String> {
     let mut loops: Vec<f64> = timings.iter().map(|t| t.loop_s).collect();
     let mut runs: Vec<f64> = timings.iter().map(|t| t.init_s + t.loop_s).collect();
     let (loop_med, run_med) = (median(&mut loops), median(&mut runs));
+    // After the sort in `median`: the fastest loop, the least disturbed by a shared machine.
+    let loop_min = loops[0];
     let first = timings[0].init_s + timings[0].loop_s + load_s;
     if opts.json {
         println!(
-            "{{\"ok\": true, {}, \"steps\": {}, \"load_s\": {}, \"first_run_with_load_s\": {}, \"median_loop_s\": {}, \"median_init_and_loop_s\": {}, \"repeat\": {}}}",
+            "{{\"ok\": true, {}, \"steps\": {}, \"load_s\": {}, \"first_run_with_load_s\": {}, \"median_loop_s\": {}, \"min_loop_s\": {}, \"median_init_and_loop_s\": {}, \"repeat\": {}}}",
             metrics_json(&m),
             trace.ctrl.len(),
             json_num(load_s),
             json_num(first),
             json_num(loop_med),
+            json_num(loop_min),
             json_num(run_med),
             opts.repeat
         );
