@@ -6,7 +6,7 @@
 use crate::fmi::logging::Message;
 use crate::fmi::{FmuModel, Logger};
 use crate::plant::{
-    equilibrium, motor_acceleration_and_link_torque, JointLimits, Plant, PlantParams, PlantState,
+    equilibrium, motor_acceleration_and_link_torque, JointLimits, Plant, PlantParams,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -27,14 +27,12 @@ const _: () = assert!(vars::LIMITEXCURSION_LEN == 3 && vars::PRESSURESATURATED_L
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct HydraulicManipulator {
-    params: PlantParams,
+    /// Parameters, state and the held valve commands u.
+    plant: Plant,
     /// θ0: initial link angles (the arm starts at rest in equilibrium there).
     theta0: [f64; 3],
     /// Largest RK4 sub-step, s.
     max_step: f64,
-    /// Valve commands u, V, held over each step.
-    u: [f64; 3],
-    state: PlantState,
     /// Held outputs derived from the state: θ̈m and the link torque T.
     alpha_m: [f64; 3],
     tau: [f64; 3],
@@ -43,18 +41,14 @@ pub struct HydraulicManipulator {
 }
 
 impl HydraulicManipulator {
-    fn plant(&self) -> Plant {
-        Plant {
-            params: self.params,
-            state: self.state,
-            u: Vector3::from(self.u),
-        }
-    }
-
     /// Updates the limit and clamp flags from the plant after a step and logs where they change
     /// (once per excursion).
-    fn report_edges(&mut self, time: f64, plant: &Plant, saturated: [bool; 3], log: &Logger) {
-        let excursion = plant.excursion(&JointLimits::default());
+    fn report_edges(&mut self, time: f64, saturated: [bool; 3], log: &Logger) {
+        let plant = &self.plant;
+        let excursion = plant.excursion(&JointLimits::TABLE_1);
+        if excursion == self.limit_excursion && saturated == self.pressure_saturated {
+            return; // the common case: nothing changed, nothing to log
+        }
         let theta = plant.theta();
         let omega = plant.omega();
         for i in 0..3 {
@@ -75,7 +69,7 @@ impl HydraulicManipulator {
                 log.log(&Message::warning(format!(
                     "t = {time:.6} s: joint {}: load pressure {:.1} bar has reached the supply pressure; valve flow is clamped to zero",
                     i + 1,
-                    self.state.p_l[i] * 1e-5
+                    plant.state.p_l[i] * 1e-5
                 )));
             } else if !saturated[i] && self.pressure_saturated[i] {
                 log.log(&Message::event(format!(
@@ -109,13 +103,10 @@ impl FmuModel for HydraulicManipulator {
     crate::generated_metadata!(vars);
 
     fn new() -> Self {
-        let params = PlantParams::default();
         HydraulicManipulator {
-            params,
+            plant: Plant::at_rest(PlantParams::default(), &Vector3::zeros()),
             theta0: [0.0; 3],
             max_step: 1e-4,
-            u: [0.0; 3],
-            state: equilibrium(&params, &Vector3::zeros()),
             alpha_m: [0.0; 3],
             tau: [0.0; 3],
             limit_excursion: [false; 3],
@@ -125,13 +116,13 @@ impl FmuModel for HydraulicManipulator {
 
     #[inline]
     fn get_real(&self, vr: u32) -> f64 {
-        let ng = self.params.actuator.ng;
-        let x = &self.state;
+        let ng = self.plant.params.actuator.ng;
+        let x = &self.plant.state;
         let Some(var) = Real::from_value_reference(vr) else {
             return f64::NAN;
         };
         match var {
-            Real::U(i) => self.u[i],
+            Real::U(i) => self.plant.u[i],
             Real::ThetaM(i) => x.theta_m[i],
             Real::OmegaM(i) => x.omega_m[i],
             Real::AlphaM(i) => self.alpha_m[i],
@@ -141,7 +132,7 @@ impl FmuModel for HydraulicManipulator {
             Real::Tau(i) => self.tau[i],
             Real::Theta0(i) => self.theta0[i],
             Real::IntegratorMaxStep => self.max_step,
-            Real::Payload | PHYSICAL_PARAMETERS!() => parameter(&self.params, vr),
+            Real::Payload | PHYSICAL_PARAMETERS!() => parameter(&self.plant.params, vr),
         }
     }
 
@@ -151,10 +142,12 @@ impl FmuModel for HydraulicManipulator {
             return;
         };
         match var {
-            Real::U(i) => self.u[i] = value,
+            Real::U(i) => self.plant.u[i] = value,
             Real::Theta0(i) => self.theta0[i] = value,
             Real::IntegratorMaxStep => self.max_step = value,
-            Real::Payload | PHYSICAL_PARAMETERS!() => set_parameter(&mut self.params, vr, value),
+            Real::Payload | PHYSICAL_PARAMETERS!() => {
+                set_parameter(&mut self.plant.params, vr, value)
+            }
             // Outputs are never settable; the layer refuses them before we get here.
             Real::ThetaM(_)
             | Real::OmegaM(_)
@@ -190,34 +183,38 @@ impl FmuModel for HydraulicManipulator {
 
     fn initialize(&mut self, start_time: f64, log: &Logger) -> Result<(), String> {
         let theta0 = Vector3::from(self.theta0);
-        self.state = equilibrium(&self.params, &theta0);
-        if !self.state.is_finite() {
+        let params = self.plant.params;
+        let state = equilibrium(&params, &theta0);
+        if !state.is_finite() {
             return Err("the initial equilibrium is not finite (check the parameters)".into());
         }
-        let ps = self.params.actuator.ps;
-        if let Some(i) = (0..3).find(|&i| self.state.p_l[i].abs() >= ps) {
+        let ps = params.actuator.ps;
+        if let Some(i) = (0..3).find(|&i| state.p_l[i].abs() >= ps) {
             return Err(format!(
                 "theta0/payload: holding joint {} at rest needs a load pressure of {:.1} bar, beyond Ps = {:.1} bar",
                 i + 1,
-                self.state.p_l[i] * 1e-5,
+                state.p_l[i] * 1e-5,
                 ps * 1e-5
             ));
         }
+        self.plant.state = state;
         self.limit_excursion = [false; 3];
         self.pressure_saturated = [false; 3];
-        let (alpha_m, tau) = motor_acceleration_and_link_torque(&self.params, &self.state);
+        let (alpha_m, tau) = motor_acceleration_and_link_torque(&params, &state);
         self.alpha_m = alpha_m.into();
         self.tau = tau.into();
-        let plant = self.plant();
-        self.report_edges(start_time, &plant, plant.pressure_saturated(), log);
+        let saturated = self.plant.pressure_saturated();
+        self.report_edges(start_time, saturated, log);
         Ok(())
     }
 
     fn check_step(&self, h: f64) -> Result<(), String> {
-        let substeps = (h / self.max_step).ceil();
-        if substeps > 1e8 {
+        // ceil(h / max_step) > 1e8 exactly when h / max_step > 1e8: no ceil on the per-step path.
+        let ratio = h / self.max_step;
+        if ratio > 1e8 {
             return Err(format!(
-                "communicationStepSize = {h} would take {substeps:e} RK4 sub-steps of integrator.max_step = {}; refusing rather than hanging",
+                "communicationStepSize = {h} would take {:e} RK4 sub-steps of integrator.max_step = {}; refusing rather than hanging",
+                ratio.ceil(),
                 self.max_step
             ));
         }
@@ -225,33 +222,27 @@ impl FmuModel for HydraulicManipulator {
     }
 
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), String> {
-        let mut plant = self.plant();
         let alpha_m = Vector3::from(self.alpha_m);
-        let (report, alpha_m, tau) = plant
+        let (report, alpha_m, tau) = self
+            .plant
             .step_with_outputs(h, self.max_step, Some(alpha_m))
             .map_err(|e| {
                 format!(
-                    "{e}: the state stays at t = {time}; inputs u = {:?} V",
-                    self.u
+                    "{e}: the state stays at t = {time} (theta_m = {:?}); inputs u = {:?} V",
+                    self.plant.state.theta_m.as_slice(),
+                    self.plant.u.as_slice()
                 )
             })?;
-        // The held outputs must be finite too: a state can stay finite while θ̈m overflows.
-        if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
-            return Err(format!(
-                "the motor accelerations or link torques became non-finite (theta_m = {:?}); the state stays at t = {time}",
-                plant.state.theta_m.as_slice()
-            ));
-        }
-        self.state = plant.state;
         self.alpha_m = alpha_m.into();
         self.tau = tau.into();
-        self.report_edges(time + h, &plant, report.pressure_saturated, log);
+        self.report_edges(time + h, report.pressure_saturated, log);
         Ok(())
     }
 
     fn validate(&self) -> Result<(), String> {
-        let finite =
-            self.state.is_finite() && self.alpha_m.iter().chain(&self.tau).all(|v| v.is_finite());
+        let finite = self.plant.state.is_finite()
+            && self.plant.u.iter().all(|v| v.is_finite())
+            && self.alpha_m.iter().chain(&self.tau).all(|v| v.is_finite());
         if !finite {
             return Err("the state is not finite".into());
         }

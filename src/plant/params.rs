@@ -153,16 +153,26 @@ pub struct JointLimits {
 
 impl Default for JointLimits {
     fn default() -> Self {
-        let r = f64::to_radians;
-        Self {
-            theta_min: [r(-160.0), r(-225.0), r(-46.0)],
-            theta_max: [r(160.0), r(45.0), r(225.0)],
-            omega_max: [r(120.0), r(110.0), r(110.0)],
-        }
+        Self::TABLE_1
     }
 }
 
 impl JointLimits {
+    /// Table 1's limits.
+    pub const TABLE_1: JointLimits = JointLimits {
+        theta_min: [
+            (-160f64).to_radians(),
+            (-225f64).to_radians(),
+            (-46f64).to_radians(),
+        ],
+        theta_max: [160f64.to_radians(), 45f64.to_radians(), 225f64.to_radians()],
+        omega_max: [
+            120f64.to_radians(),
+            110f64.to_radians(),
+            110f64.to_radians(),
+        ],
+    };
+
     /// Per joint: true when the link angle θ or speed θ̇ is outside its limit.
     ///
     /// Written as "not inside" so that a NaN state also counts as an excursion.

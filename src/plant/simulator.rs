@@ -3,10 +3,11 @@
 use core::fmt;
 
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use super::actuator::{pressure_saturated, spool_displacement};
 use super::dynamics::{equilibrium, link_torque, motor_acceleration, Dynamics};
-use super::integrator::{integrate_from, substep_count};
+use super::integrator::integrate_from;
 use super::params::{JointLimits, PlantParams};
 use super::state::PlantState;
 
@@ -53,13 +54,14 @@ impl fmt::Display for PlantError {
 impl std::error::Error for PlantError {}
 
 /// The integrated plant with its input held between steps (zero-order hold).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
     /// Physical parameters.
     pub params: PlantParams,
     /// Current state.
     pub state: PlantState,
     /// Valve commands u, V, held over each step.
+    #[serde(with = "super::state::vec3")]
     pub u: Vector3<f64>,
 }
 
@@ -94,29 +96,38 @@ impl Plant {
         max_step: f64,
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<StepReport, PlantError> {
-        self.advance(h, max_step, alpha_m).map(|(report, _)| report)
+        let (next, report, _) = self.advance(h, max_step, alpha_m)?;
+        self.state = next;
+        Ok(report)
     }
 
     /// [`Plant::step_knowing`], also returning θ̈m and the link torque T at the new state (what
-    /// an FMU holds as outputs), from the same prepared [`Dynamics`].
+    /// an FMU holds as outputs), from the same prepared [`Dynamics`]. Outputs that are not
+    /// finite (a state can stay finite while θ̈m overflows) fail the step like a non-finite
+    /// state: the plant is then left as it was.
     pub fn step_with_outputs(
         &mut self,
         h: f64,
         max_step: f64,
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
-        let (report, dynamics) = self.advance(h, max_step, alpha_m)?;
-        let (alpha_m, tau) = dynamics.motor_acceleration_and_link_torque(&self.state);
+        let (next, report, dynamics) = self.advance(h, max_step, alpha_m)?;
+        let (alpha_m, tau) = dynamics.motor_acceleration_and_link_torque(&next);
+        if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
+            return Err(PlantError::NonFinite);
+        }
+        self.state = next;
         Ok((report, alpha_m, tau))
     }
 
-    /// The step itself; also returns the prepared right-hand side for outputs at the new state.
+    /// The step itself, without committing it: the new state, its report, and the prepared
+    /// right-hand side for outputs at the new state.
     fn advance(
-        &mut self,
+        &self,
         h: f64,
         max_step: f64,
         alpha_m: Option<Vector3<f64>>,
-    ) -> Result<(StepReport, Dynamics), PlantError> {
+    ) -> Result<(PlantState, StepReport, Dynamics), PlantError> {
         let valid = h.is_finite()
             && h >= 0.0
             && max_step.is_finite()
@@ -126,8 +137,8 @@ impl Plant {
             return Err(PlantError::InvalidStep { h, max_step });
         }
         let dynamics = Dynamics::new(&self.params);
-        let next = if h == 0.0 {
-            self.state
+        let (next, substeps) = if h == 0.0 {
+            (self.state, 0)
         } else {
             let u = self.u;
             let f = |v: &nalgebra::SVector<f64, 9>| {
@@ -143,22 +154,20 @@ impl Plant {
                 }
                 .to_vector()
             });
-            let (v, _) = integrate_from(f, &self.state.to_vector(), first_slope, h, max_step);
-            PlantState::from_vector(&v)
+            let (v, n) = integrate_from(f, &self.state.to_vector(), first_slope, h, max_step);
+            (PlantState::from_vector(&v), n)
         };
         if !next.is_finite() {
             return Err(PlantError::NonFinite);
         }
-        self.state = next;
+        let a = &self.params.actuator;
         let report = StepReport {
-            pressure_saturated: self.pressure_saturated(),
-            substeps: if h == 0.0 {
-                0
-            } else {
-                substep_count(h, max_step)
-            },
+            pressure_saturated: core::array::from_fn(|i| {
+                pressure_saturated(a, spool_displacement(a, self.u[i]), next.p_l[i])
+            }),
+            substeps,
         };
-        Ok((report, dynamics))
+        Ok((next, report, dynamics))
     }
 
     /// Per joint: the valve's square-root clamp is active at the current state and command.

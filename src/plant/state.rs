@@ -57,7 +57,7 @@ impl PlantState {
 ///
 /// The crate's nalgebra is built without its `serde-serialize` feature, so the vectors go
 /// through plain arrays (which is also the most compact encoding for postcard).
-mod vec3 {
+pub(crate) mod vec3 {
     use nalgebra::Vector3;
     use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
