@@ -95,8 +95,11 @@ pub fn run(
     let ctrl_in = ctrl.real_vrs(&state)?;
     let ctrl_out = ctrl.real_vrs(&indexed(&["u", "sigma", "theta_d", "e"]))?;
     let plant_in = plant.real_vrs(&indexed(&["u"]))?;
-    let mut log_plant = vec![[0.0; 15]; n];
-    let mut log_ctrl = vec![[0.0; 12]; n];
+    // NaN-filled, which also touches every page now: a zero-filled buffer would come from
+    // calloc as untouched pages, and the kernel's first-touch faults (≈ 2,000 for these 8.6 MB)
+    // would land inside the timed loop.
+    let mut log_plant = vec![[f64::NAN; 15]; n];
+    let mut log_ctrl = vec![[f64::NAN; 12]; n];
     let init_s = started.elapsed().as_secs_f64();
 
     let started = Instant::now();
