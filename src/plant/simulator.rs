@@ -96,7 +96,7 @@ impl Plant {
         max_step: f64,
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<StepReport, PlantError> {
-        let (next, report, _) = self.advance(h, max_step, alpha_m)?;
+        let (next, report) = self.advance(&Dynamics::new(&self.params), h, max_step, alpha_m)?;
         self.state = next;
         Ok(report)
     }
@@ -111,7 +111,8 @@ impl Plant {
         max_step: f64,
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
-        let (next, report, dynamics) = self.advance(h, max_step, alpha_m)?;
+        let dynamics = Dynamics::new(&self.params);
+        let (next, report) = self.advance(&dynamics, h, max_step, alpha_m)?;
         let (alpha_m, tau) = dynamics.motor_acceleration_and_link_torque(&next);
         if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
             return Err(PlantError::NonFinite);
@@ -120,14 +121,15 @@ impl Plant {
         Ok((report, alpha_m, tau))
     }
 
-    /// The step itself, without committing it: the new state, its report, and the prepared
-    /// right-hand side for outputs at the new state.
+    /// The step itself on the prepared right-hand side of `self.params`, without committing it:
+    /// the new state and its report.
     fn advance(
         &self,
+        dynamics: &Dynamics,
         h: f64,
         max_step: f64,
         alpha_m: Option<Vector3<f64>>,
-    ) -> Result<(PlantState, StepReport, Dynamics), PlantError> {
+    ) -> Result<(PlantState, StepReport), PlantError> {
         let valid = h.is_finite()
             && h >= 0.0
             && max_step.is_finite()
@@ -136,7 +138,6 @@ impl Plant {
         if !valid {
             return Err(PlantError::InvalidStep { h, max_step });
         }
-        let dynamics = Dynamics::new(&self.params);
         let (next, substeps) = if h == 0.0 {
             (self.state, 0)
         } else {
@@ -167,7 +168,7 @@ impl Plant {
             }),
             substeps,
         };
-        Ok((next, report, dynamics))
+        Ok((next, report))
     }
 
     /// Per joint: the valve's square-root clamp is active at the current state and command.
