@@ -108,19 +108,27 @@ def fmpy_loops(repeat: int, runner: Path, t_end: float = 4.0, h: float = 1e-4) -
     floor = (DIST / "PassThroughPlant.fmu", DIST / "PassThroughController.fmu")
     sc = Scenario(law="pismc_continuous", payload=10.0, h=h, t_end=t_end)
     res = {"real": [], "floor": [], "real_in_fmu": [], "floor_in_fmu": [], "native_loop": [],
-           "speedup": []}
+           "native_best": [], "speedup": []}
     run(*floor, Scenario(t_end=0.1))  # warm the import path and the page cache
     for i in range(repeat):
         for key, pair in (("floor", floor), ("real", real)):
             r = run(*pair, sc)
             res[key].append(r.wall_time_s)
             res[f"{key}_in_fmu"].append(r.fmu_time_s)
-        loop = native(runner, *real, repeat=5, t_end=t_end)["median_loop_s"]
+        nat = native(runner, *real, repeat=11, t_end=t_end)
+        loop = nat["median_loop_s"]
         res["native_loop"].append(loop)
+        res["native_best"].append(nat["min_loop_s"])
         res["speedup"].append(res["real"][-1] / loop)
         log(f"round {i + 1}/{repeat}: fmpy real {res['real'][-1]:.3f} s, pass-through "
             f"{res['floor'][-1]:.3f} s; native {loop * 1e3:.2f} ms = {res['speedup'][-1]:.1f}x")
-    return {k: median(v) for k, v in res.items()}
+    out = {k: median(v) for k, v in res.items()}
+    # Best of the rounds on each side: the runs least disturbed by the shared machine.
+    out["real_best"] = min(res["real"])
+    out["native_best"] = min(res["native_best"])
+    out["speedup_best"] = out["real_best"] / out["native_best"]
+    out["speedup_rounds"] = res["speedup"]
+    return out
 
 
 # -- 3. native runner ---------------------------------------------------------------------------
@@ -235,6 +243,8 @@ def main(argv: list[str] | None = None) -> int:
         f"{f['native_loop'] * 1e3:.2f} ms in those rounds), "
         f"{f['real'] / nr['median_init_and_loop_s']:.1f}x (with init), "
         f"{f['real'] / fig['native_command_s']:.1f}x (whole command incl. process start and load) (goal >= 20x)",
+        f"  per-round ratios {min(f['speedup_rounds']):.1f}-{max(f['speedup_rounds']):.1f}x; best of the rounds on "
+        f"each side: fmpy {f['real_best']:.3f} s / native {f['native_best'] * 1e3:.2f} ms = {f['speedup_best']:.1f}x",
         "", "-- numpy reference (hydro_pismc.numpy_reference) --",
         f"numpy loop: {fig['numpy_s']:.2f} s = {fig['numpy_s'] / f['real']:.1f}x the fmpy loop, "
         f"{fig['numpy_s'] / nr['median_loop_s']:.0f}x the native runner",
