@@ -9,6 +9,6 @@ pub mod trajectory;
 
 pub use certificate::{certify, Certificate};
 pub use ijc::IjcDesign;
-pub use nominal::{desired_state, flow_gain_at, idx, JerkModel, State9};
+pub use nominal::{desired_state, desired_state_scaled, flow_gain_at, idx, JerkModel, State9};
 pub use pismc::{pismc_sample, Limit, PismcDesign, PismcOutput, PismcTuning, Switching};
 pub use trajectory::{Reference, SepticMove};

@@ -97,8 +97,17 @@ pub fn desired_state(
     alpha: &Vector3<f64>,
     ng: f64,
 ) -> State9 {
-    // One division, nine products: the controller's sample is short of divider throughput.
-    let inv_ng = 1.0 / ng;
+    desired_state_scaled(theta, omega, alpha, 1.0 / ng)
+}
+
+/// [`desired_state`] with 1/ng given (computed once per design: a per-sample division would head
+/// the controller's dependent chain).
+pub fn desired_state_scaled(
+    theta: &Vector3<f64>,
+    omega: &Vector3<f64>,
+    alpha: &Vector3<f64>,
+    inv_ng: f64,
+) -> State9 {
     let mut x = State9::zeros();
     for i in 0..3 {
         x[idx(i, 0)] = theta[i] * inv_ng;

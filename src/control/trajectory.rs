@@ -60,8 +60,13 @@ impl SepticMove {
     }
 
     pub fn at(&self, time: f64) -> Reference {
-        // One division: d/dt = (1/T) d/dτ, applied once per derivative.
-        let rate = 1.0 / self.move_time;
+        self.at_rate(time, 1.0 / self.move_time)
+    }
+
+    /// [`SepticMove::at`] with `rate` = 1/T given (a caller sampling every step computes it
+    /// once: the division would otherwise head the controller's dependent chain).
+    pub fn at_rate(&self, time: f64, rate: f64) -> Reference {
+        // d/dt = (1/T) d/dτ, applied once per derivative.
         let [s, ds, dds, ddds] = Self::blend(time * rate);
         let delta = Vector3::from(self.goal) - Vector3::from(self.start);
         Reference {

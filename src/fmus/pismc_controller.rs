@@ -6,8 +6,8 @@
 //! once at exitInitializationMode from the controller's own copy of the plant parameters.
 
 use crate::control::{
-    certify, desired_state, flow_gain_at, pismc_sample, Certificate, IjcDesign, JerkModel, Limit,
-    PismcDesign, PismcTuning, Reference, SepticMove, State9, Switching,
+    certify, desired_state_scaled, flow_gain_at, pismc_sample, Certificate, IjcDesign, JerkModel,
+    Limit, PismcDesign, PismcTuning, Reference, SepticMove, State9, Switching,
 };
 use crate::fmi::logging::Message;
 use crate::fmi::{FmuModel, Logger};
@@ -59,6 +59,9 @@ struct Design {
     pismc: PismcDesign,
     ijc: IjcDesign,
     certificate: Certificate,
+    /// 1/ng and 1/T (the move time): reciprocals the sample would otherwise divide by first.
+    inv_ng: f64,
+    move_rate: f64,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -98,7 +101,7 @@ pub struct PismcController {
 }
 
 impl PismcController {
-    fn reference(&self, time: f64) -> Reference {
+    fn reference(&self, design: &Design, time: f64) -> Reference {
         if self.external_reference {
             let [t, w, a, j] = self.reference_in.map(Vector3::from);
             Reference {
@@ -108,7 +111,7 @@ impl PismcController {
                 jerk: j,
             }
         } else {
-            self.trajectory.at(time)
+            self.trajectory.at_rate(time, design.move_rate)
         }
     }
 
@@ -135,15 +138,15 @@ impl PismcController {
     /// is not finite. It reads the model only, so a refused sample changes nothing.
     fn sample(&self, design: &Design, time: f64, h: f64) -> Result<Sample, String> {
         let ng = self.params.actuator.ng;
-        let r = self.reference(time);
+        let r = self.reference(design, time);
         let mut x = State9::zeros();
         for i in 0..3 {
             x[3 * i] = self.theta_m[i];
             x[3 * i + 1] = self.omega_m[i];
             x[3 * i + 2] = self.alpha_m[i];
         }
-        let x_d = desired_state(&r.theta, &r.omega, &r.alpha, ng);
-        let jerk_m = r.jerk * (1.0 / ng);
+        let x_d = desired_state_scaled(&r.theta, &r.omega, &r.alpha, design.inv_ng);
+        let jerk_m = r.jerk * design.inv_ng;
         let mut xi = Vector3::from(self.xi);
         let (u, sigma) = match self.law {
             Law::PismcContinuous | Law::PismcSign => {
@@ -231,6 +234,8 @@ impl PismcController {
             pismc,
             ijc,
             certificate,
+            inv_ng: 1.0 / p.actuator.ng,
+            move_rate: 1.0 / self.trajectory.move_time,
         })
     }
 }
