@@ -138,6 +138,11 @@ pub fn pismc_sample(
 
 /// The largest s ∈ [0, 1] with |Ω_i + s u_sw,i| ≤ u_max for every i (0 if Ω alone is outside).
 pub fn switching_scale(omega: &Vector3<f64>, u_sw: &Vector3<f64>, u_max: f64) -> f64 {
+    // The common case, every joint inside with and without the whole switching term: s = 1
+    // without the divisions (they end the sample's dependent chain).
+    if (0..3).all(|i| omega[i].abs() <= u_max && (omega[i] + u_sw[i]).abs() <= u_max) {
+        return 1.0;
+    }
     let mut s: f64 = 1.0;
     for i in 0..3 {
         let (o, w) = (omega[i], u_sw[i]);
@@ -151,4 +156,55 @@ pub fn switching_scale(omega: &Vector3<f64>, u_sw: &Vector3<f64>, u_max: f64) ->
         }
     }
     s.max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The largest s ∈ [0, 1] with every |Ω_i + s u_sw,i| ≤ u_max, by bisection on the
+    /// definition (independent of the closed form above).
+    fn bisected(omega: &Vector3<f64>, u_sw: &Vector3<f64>, u_max: f64) -> f64 {
+        let inside = |s: f64| (0..3).all(|i| (omega[i] + s * u_sw[i]).abs() <= u_max);
+        if !inside(0.0) {
+            return 0.0;
+        }
+        if inside(1.0) {
+            return 1.0;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if inside(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    #[test]
+    fn switching_scale_is_the_largest_admissible_fraction() {
+        let u_max = 10.0;
+        let cases = [
+            (Vector3::new(1.0, -2.0, 3.0), Vector3::new(2.0, 1.0, -4.0)), // inside: 1
+            (Vector3::new(4.0, 0.0, 0.0), Vector3::new(12.0, 1.0, -1.0)), // joint 1 limits
+            (Vector3::new(-9.0, 5.0, 0.0), Vector3::new(-4.0, 20.0, 30.0)), // several limit
+            (Vector3::new(10.5, 0.0, 0.0), Vector3::new(-1.0, 0.0, 0.0)), // Ω outside: 0
+            (Vector3::new(0.0, 0.0, 0.0), Vector3::new(0.0, 0.0, 0.0)),   // nothing to scale
+            (Vector3::new(9.0, 0.0, 0.0), Vector3::new(1.0, 0.0, 0.0)),   // exactly at the limit
+        ];
+        for (omega, u_sw) in cases {
+            let s = switching_scale(&omega, &u_sw, u_max);
+            let expected = bisected(&omega, &u_sw, u_max);
+            assert!(
+                (s - expected).abs() <= 1e-12,
+                "Ω = {omega:?}, u_sw = {u_sw:?}: {s} vs {expected}"
+            );
+            if omega.iter().all(|o| o.abs() <= u_max) {
+                assert!((0..3).all(|i| (omega[i] + s * u_sw[i]).abs() <= u_max * (1.0 + 1e-15)));
+            }
+        }
+    }
 }
