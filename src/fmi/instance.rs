@@ -286,8 +286,11 @@ impl<M: FmuModel> Instance<M> {
             if !var.in_range(number) {
                 return Err(refused(function, var.range_error(number)));
             }
-            if let Err(e) = check(&self.model, vr, value) {
-                return Err(refused(function, e));
+            // Inputs are checked against [min, max] only (see `FmuModel::check_real`).
+            if var.causality != Causality::Input {
+                if let Err(e) = check(&self.model, vr, value) {
+                    return Err(refused(function, e));
+                }
             }
         }
         for (&vr, &value) in vrs.iter().zip(values) {

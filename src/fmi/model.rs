@@ -29,6 +29,8 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn set_boolean(&mut self, _vr: u32, _value: bool) {}
 
     /// Checks beyond the XML's [min, max] (a strict `> 0`, say), before anything is written.
+    /// The layer asks only about parameters and other non-inputs: an input's admissible values
+    /// are its [min, max] (FMI gives inputs no other rule), and inputs are set every step.
     fn check_real(&self, _vr: u32, _value: f64) -> Result<(), String> {
         Ok(())
     }

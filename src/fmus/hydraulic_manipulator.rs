@@ -169,7 +169,7 @@ impl FmuModel for HydraulicManipulator {
 
     #[inline]
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
-        // Only parameters have a rule beyond [min, max]; the inputs u skip the name match.
+        // Only parameters have a rule beyond [min, max] (the layer does not ask about u).
         if matches!(Real::from_value_reference(vr), Some(Real::U(_)) | None) {
             return Ok(());
         }

@@ -411,7 +411,7 @@ impl FmuModel for PismcController {
 
     #[inline]
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
-        // Only physical parameters have a rule beyond [min, max]; inputs skip the name match.
+        // Only physical parameters have a rule beyond [min, max]: the rest skip the name match.
         if !matches!(Real::from_value_reference(vr), Some(PHYSICAL_PARAMETERS!())) {
             return Ok(());
         }
