@@ -122,8 +122,10 @@ def run(
         ps, cs = plant.slave, ctrl.slave
         pc, cc = ps.component, cs.component
 
-        log_plant = np.empty((n, plant_out.n))
-        log_ctrl = np.empty((n, ctrl_out.n))
+        # NaN-filled (every page touched) before the clock starts, as the native runner does:
+        # the kernel's first-touch page faults are then in neither side's loop time.
+        log_plant = np.full((n, plant_out.n), np.nan)
+        log_ctrl = np.full((n, ctrl_out.n), np.nan)
         fmu_time = 0.0
         started = wallclock.perf_counter()
         tick = max(1, n // 20)

@@ -97,7 +97,8 @@ pub fn run(
     let plant_in = plant.real_vrs(&indexed(&["u"]))?;
     // NaN-filled, which also touches every page now: a zero-filled buffer would come from
     // calloc as untouched pages, and the kernel's first-touch faults (≈ 2,000 for these 8.6 MB)
-    // would land inside the timed loop.
+    // would land inside the timed loop. `cosim.run` fills its logs the same way, so the two
+    // loop times compare like with like.
     let mut log_plant = vec![[f64::NAN; 15]; n];
     let mut log_ctrl = vec![[f64::NAN; 12]; n];
     let init_s = started.elapsed().as_secs_f64();
