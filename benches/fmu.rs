@@ -4,35 +4,12 @@
 
 use std::hint::black_box;
 
+mod common;
+
+use common::{copy, initialized, vrs};
 use criterion::{criterion_group, criterion_main, Criterion};
-use hydro_pismc::fmi::{FmuModel, Instance, Logger};
+use hydro_pismc::fmi::Instance;
 use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
-
-fn vr<M: FmuModel>(name: &str) -> u32 {
-    M::VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .expect("variable")
-        .value_reference
-}
-
-fn names(bases: &[&str]) -> Vec<String> {
-    bases
-        .iter()
-        .flat_map(|b| (1..=3).map(move |i| format!("{b}[{i}]")))
-        .collect()
-}
-
-fn initialized<M: FmuModel>(start: &[(&str, f64)]) -> Instance<M> {
-    let mut i = Instance::<M>::new(Logger::silent());
-    for (n, v) in start {
-        i.set_reals(&[vr::<M>(n)], &[*v]).unwrap();
-    }
-    i.setup_experiment(0.0, None).unwrap();
-    i.enter_initialization_mode().unwrap();
-    i.exit_initialization_mode().unwrap();
-    i
-}
 
 struct Loop {
     plant: Instance<HydraulicManipulator>,
@@ -47,15 +24,14 @@ impl Loop {
     fn new(payload: f64) -> Self {
         type P = HydraulicManipulator;
         type C = PismcController;
-        let x = names(&["theta_m", "omega_m", "alpha_m"]);
-        let u = names(&["u"]);
+        let x = ["theta_m", "omega_m", "alpha_m"];
         Loop {
             plant: initialized::<P>(&[("payload", payload)]),
             ctrl: initialized::<C>(&[]),
-            x_out: x.iter().map(|n| vr::<P>(n)).collect(),
-            x_in: x.iter().map(|n| vr::<C>(n)).collect(),
-            u_out: u.iter().map(|n| vr::<C>(n)).collect(),
-            u_in: u.iter().map(|n| vr::<P>(n)).collect(),
+            x_out: vrs::<P>(&x),
+            x_in: vrs::<C>(&x),
+            u_out: vrs::<C>(&["u"]),
+            u_in: vrs::<P>(&["u"]),
         }
     }
 
@@ -99,10 +75,7 @@ fn bench(c: &mut Criterion) {
     });
 
     // The value exchange of one closed-loop step as the runner and cosim.run do it.
-    let outputs: Vec<u32> = names(&["theta_m", "omega_m", "alpha_m", "theta", "p_L"])
-        .iter()
-        .map(|n| vr::<HydraulicManipulator>(n))
-        .collect();
+    let outputs = vrs::<HydraulicManipulator>(&["theta_m", "omega_m", "alpha_m", "theta", "p_L"]);
     c.bench_function("HydraulicManipulator fmi2GetReal (15 outputs)", |b| {
         let mut out = [0.0; 15];
         b.iter(|| plant.get_reals(black_box(&outputs), &mut out).unwrap())
@@ -125,13 +98,6 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.finish();
-}
-
-/// An instance in the same state (through the layer's own FMU-state path).
-fn copy<M: FmuModel>(i: &Instance<M>) -> Instance<M> {
-    let mut c = Instance::new(Logger::silent());
-    c.restore(&i.snapshot("bench").unwrap()).unwrap();
-    c
 }
 
 criterion_group!(benches, bench);
