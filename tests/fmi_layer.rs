@@ -142,6 +142,26 @@ fn a_pose_the_actuators_cannot_hold_is_refused_at_initialization() {
 }
 
 #[test]
+fn an_unknown_reference_is_named_even_when_the_initial_values_cannot_be_computed() {
+    let mut i = Instance::<P>::new(Logger::silent());
+    i.set_reals(
+        &[vr("payload"), vr("theta0[2]"), vr("Ps")],
+        &[10.0, -std::f64::consts::FRAC_PI_2, 10e5],
+    )
+    .unwrap();
+    i.enter_initialization_mode().unwrap();
+    let mut out = [0.0; 2];
+    // The preview of the outputs fails (see above); a known reference reports that ...
+    let err = i
+        .get_reals(&[vr("theta[1]"), vr("p_L[1]")], &mut out)
+        .unwrap_err();
+    assert!(err.contains("cannot be computed"), "{err}");
+    // ... and an unknown one is named instead.
+    let err = i.get_reals(&[vr("theta[1]"), 9_999], &mut out).unwrap_err();
+    assert!(err.contains("unknown value reference 9999"), "{err}");
+}
+
+#[test]
 fn stop_time_is_enforced() {
     let mut i = Instance::<P>::new(Logger::silent());
     i.setup_experiment(0.0, Some(2e-4)).unwrap();

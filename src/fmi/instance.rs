@@ -225,6 +225,10 @@ impl<M: FmuModel> Instance<M> {
         // compute from the values set so far (FMI 2.0 §3.2.3): compute them on a copy.
         let preview;
         let model = if self.state == FmiState::InitializationMode {
+            // Unknown references first, so that the refusal names them rather than the preview.
+            for &vr in vrs {
+                self.lookup(value_type, vr, function)?;
+            }
             preview = self.initialized(&Logger::silent()).map_err(|e| {
                 format!("{function}: the initial values cannot be computed yet: {e}")
             })?;
