@@ -3,6 +3,7 @@
 //! Outputs are functions of the state only (no direct feedthrough from `u`), so they are computed
 //! once at initialization and after every step (one arm evaluation) and held until the next one.
 
+use super::{parameter, set_parameter};
 use crate::fmi::logging::Message;
 use crate::fmi::{FmuModel, Logger};
 use crate::plant::{
@@ -83,22 +84,6 @@ impl HydraulicManipulator {
     }
 }
 
-/// A physical parameter's value by name: off the per-step path (a name match), so kept out of
-/// line to let the output getters inline.
-#[cold]
-#[inline(never)]
-fn parameter(params: &PlantParams, vr: u32) -> f64 {
-    params.get(vars::real_name(vr)).unwrap_or(f64::NAN)
-}
-
-#[cold]
-#[inline(never)]
-fn set_parameter(params: &mut PlantParams, vr: u32, value: f64) {
-    if let Some(slot) = params.slot_mut(vars::real_name(vr)) {
-        *slot = value;
-    }
-}
-
 impl FmuModel for HydraulicManipulator {
     crate::generated_metadata!(vars);
 
@@ -132,7 +117,9 @@ impl FmuModel for HydraulicManipulator {
             Real::Tau(i) => self.tau[i],
             Real::Theta0(i) => self.theta0[i],
             Real::IntegratorMaxStep => self.max_step,
-            Real::Payload | PHYSICAL_PARAMETERS!() => parameter(&self.plant.params, vr),
+            Real::Payload | PHYSICAL_PARAMETERS!() => {
+                parameter(&self.plant.params, vars::real_name(vr))
+            }
         }
     }
 
@@ -146,7 +133,7 @@ impl FmuModel for HydraulicManipulator {
             Real::Theta0(i) => self.theta0[i] = value,
             Real::IntegratorMaxStep => self.max_step = value,
             Real::Payload | PHYSICAL_PARAMETERS!() => {
-                set_parameter(&mut self.plant.params, vr, value)
+                set_parameter(&mut self.plant.params, vars::real_name(vr), value)
             }
             // Outputs are never settable; the layer refuses them before we get here.
             Real::ThetaM(_)
@@ -169,10 +156,7 @@ impl FmuModel for HydraulicManipulator {
 
     #[inline]
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
-        // Only parameters have a rule beyond [min, max] (the layer does not ask about u).
-        if matches!(Real::from_value_reference(vr), Some(Real::U(_)) | None) {
-            return Ok(());
-        }
+        // Only parameters have a rule beyond [min, max]; the layer does not ask about the inputs u.
         let name = vars::real_name(vr);
         let positive = PlantParams::must_be_positive(name) || name == "integrator.max_step";
         if positive && value <= 0.0 {

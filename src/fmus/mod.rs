@@ -37,6 +37,25 @@ macro_rules! PHYSICAL_PARAMETERS {
     };
 }
 
+use crate::plant::PlantParams;
+
+/// A §5 parameter's value by name. Off the per-step path (a name match), so kept out of line to
+/// let both FMUs' input setters and output getters inline.
+#[cold]
+#[inline(never)]
+fn parameter(params: &PlantParams, name: &str) -> f64 {
+    params.get(name).unwrap_or(f64::NAN)
+}
+
+/// Sets the §5 parameter called `name` (nothing if there is none), out of line as [`parameter`].
+#[cold]
+#[inline(never)]
+fn set_parameter(params: &mut PlantParams, name: &str, value: f64) {
+    if let Some(slot) = params.slot_mut(name) {
+        *slot = value;
+    }
+}
+
 pub mod hydraulic_manipulator;
 pub mod pass_through;
 pub mod pismc_controller;

@@ -5,6 +5,7 @@
 //! e of that sample) over [t_k, t_k + h]. The design (K, C, the certificate, IJC gains) is made
 //! once at exitInitializationMode from the controller's own copy of the plant parameters.
 
+use super::{parameter, set_parameter};
 use crate::control::{
     certify, desired_state_scaled, flow_gain_at, pismc_sample, Certificate, IjcDesign, JerkModel,
     Limit, PismcDesign, PismcTuning, Reference, SepticMove, State9, Switching,
@@ -240,22 +241,6 @@ impl PismcController {
     }
 }
 
-/// A physical parameter of the controller's plant model by name: off the per-step path (a name
-/// match), so kept out of line to let the input setters and output getters inline.
-#[cold]
-#[inline(never)]
-fn parameter(params: &PlantParams, vr: u32) -> f64 {
-    params.get(vars::real_name(vr)).unwrap_or(f64::NAN)
-}
-
-#[cold]
-#[inline(never)]
-fn set_parameter(params: &mut PlantParams, vr: u32, value: f64) {
-    if let Some(slot) = params.slot_mut(vars::real_name(vr)) {
-        *slot = value;
-    }
-}
-
 impl FmuModel for PismcController {
     crate::generated_metadata!(vars);
 
@@ -326,7 +311,7 @@ impl FmuModel for PismcController {
             Real::BetaS => cert().map_or(0.0, |c| c.beta_s),
             Real::GammaMin(i) => cert().map_or(0.0, |c| c.gamma_min[i]),
             Real::GammaEffective(i) => self.gamma_effective[i],
-            PHYSICAL_PARAMETERS!() => parameter(&self.params, vr),
+            PHYSICAL_PARAMETERS!() => parameter(&self.params, vars::real_name(vr)),
         }
     }
 
@@ -355,7 +340,9 @@ impl FmuModel for PismcController {
             Real::ThetaGoal(i) => &mut self.trajectory.goal[i],
             Real::MoveTime => &mut self.trajectory.move_time,
             Real::IjcPayload => &mut self.ijc_payload,
-            PHYSICAL_PARAMETERS!() => return set_parameter(&mut self.params, vr, value),
+            PHYSICAL_PARAMETERS!() => {
+                return set_parameter(&mut self.params, vars::real_name(vr), value)
+            }
             // Outputs and calculated parameters: the layer never lets a caller set them.
             Real::U(_)
             | Real::Sigma(_)
