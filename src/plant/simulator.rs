@@ -161,11 +161,8 @@ impl Plant {
         if !next.is_finite() {
             return Err(PlantError::NonFinite);
         }
-        let a = &self.params.actuator;
         let report = StepReport {
-            pressure_saturated: core::array::from_fn(|i| {
-                pressure_saturated(a, spool_displacement(a, self.u[i]), next.p_l[i])
-            }),
+            pressure_saturated: self.pressure_saturated_at(&next),
             substeps,
         };
         Ok((next, report))
@@ -173,9 +170,15 @@ impl Plant {
 
     /// Per joint: the valve's square-root clamp is active at the current state and command.
     pub fn pressure_saturated(&self) -> [bool; 3] {
+        self.pressure_saturated_at(&self.state)
+    }
+
+    /// [`Plant::pressure_saturated`] at `state` with the held command (a step reports it for
+    /// the state it is about to commit).
+    fn pressure_saturated_at(&self, state: &PlantState) -> [bool; 3] {
         let a = &self.params.actuator;
         core::array::from_fn(|i| {
-            pressure_saturated(a, spool_displacement(a, self.u[i]), self.state.p_l[i])
+            pressure_saturated(a, spool_displacement(a, self.u[i]), state.p_l[i])
         })
     }
 
