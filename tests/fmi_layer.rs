@@ -126,16 +126,22 @@ fn out_of_range_parameters_are_refused_by_name() {
     assert_eq!(out[0], 0.0, "payload kept its start value");
 }
 
-#[test]
-fn a_pose_the_actuators_cannot_hold_is_refused_at_initialization() {
+/// In initialization mode with a pose it cannot hold: Ps = 10 bar cannot hold the horizontal
+/// arm (it needs ~75 bar at 10 kg).
+fn initializing_an_unholdable_pose() -> Instance<P> {
     let mut i = Instance::<P>::new(Logger::silent());
-    // Ps = 10 bar cannot hold the horizontal arm (it needs ~75 bar at 10 kg).
     i.set_reals(
         &[vr("payload"), vr("theta0[2]"), vr("Ps")],
         &[10.0, -std::f64::consts::FRAC_PI_2, 10e5],
     )
     .unwrap();
     i.enter_initialization_mode().unwrap();
+    i
+}
+
+#[test]
+fn a_pose_the_actuators_cannot_hold_is_refused_at_initialization() {
+    let mut i = initializing_an_unholdable_pose();
     let err = i.exit_initialization_mode().unwrap_err();
     assert!(err.contains("theta0"), "{err}");
     assert_eq!(i.state(), FmiState::InitializationMode);
@@ -143,13 +149,7 @@ fn a_pose_the_actuators_cannot_hold_is_refused_at_initialization() {
 
 #[test]
 fn an_unknown_reference_is_named_even_when_the_initial_values_cannot_be_computed() {
-    let mut i = Instance::<P>::new(Logger::silent());
-    i.set_reals(
-        &[vr("payload"), vr("theta0[2]"), vr("Ps")],
-        &[10.0, -std::f64::consts::FRAC_PI_2, 10e5],
-    )
-    .unwrap();
-    i.enter_initialization_mode().unwrap();
+    let i = initializing_an_unholdable_pose();
     let mut out = [0.0; 2];
     // The preview of the outputs fails (see above); a known reference reports that ...
     let err = i
