@@ -108,7 +108,8 @@ def fmpy_loops(repeat: int, runner: Path, t_end: float = 4.0, h: float = 1e-4) -
     floor = (DIST / "PassThroughPlant.fmu", DIST / "PassThroughController.fmu")
     sc = Scenario(law="pismc_continuous", payload=10.0, h=h, t_end=t_end)
     res = {"real": [], "floor": [], "real_in_fmu": [], "floor_in_fmu": [], "native_loop": [],
-           "native_best": [], "speedup": []}
+           "speedup": []}
+    native_fastest = []  # each round's fastest native loop
     run(*floor, Scenario(t_end=0.1))  # warm the import path and the page cache
     for i in range(repeat):
         for key, pair in (("floor", floor), ("real", real)):
@@ -118,14 +119,14 @@ def fmpy_loops(repeat: int, runner: Path, t_end: float = 4.0, h: float = 1e-4) -
         nat = native(runner, *real, repeat=11, t_end=t_end)
         loop = nat["median_loop_s"]
         res["native_loop"].append(loop)
-        res["native_best"].append(nat["min_loop_s"])
+        native_fastest.append(nat["min_loop_s"])
         res["speedup"].append(res["real"][-1] / loop)
         log(f"round {i + 1}/{repeat}: fmpy real {res['real'][-1]:.3f} s, pass-through "
             f"{res['floor'][-1]:.3f} s; native {loop * 1e3:.2f} ms = {res['speedup'][-1]:.1f}x")
     out = {k: median(v) for k, v in res.items()}
     # Best of the rounds on each side: the runs least disturbed by the shared machine.
     out["real_best"] = min(res["real"])
-    out["native_best"] = min(res["native_best"])
+    out["native_best"] = min(native_fastest)
     out["speedup_best"] = out["real_best"] / out["native_best"]
     out["speedup_rounds"] = res["speedup"]
     return out
