@@ -3,6 +3,7 @@
 
 use hydro_pismc::fmi::fmu_state::{Snapshot, FORMAT_VERSION};
 use hydro_pismc::fmi::state_machine::FmiState;
+use hydro_pismc::fmi::variables::ValueType;
 use hydro_pismc::fmi::{FmuModel, Instance, Logger};
 use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
 
@@ -351,4 +352,50 @@ fn an_initialization_whose_outputs_are_not_finite_is_refused() {
     i.exit_initialization_mode().unwrap();
     i.get_reals(&[vr("tau[1]")], &mut out).unwrap();
     assert!(out[0].is_finite());
+}
+
+/// fmi2GetXXX resolves each reference once, through the model's getter: so every getter must
+/// answer `None` exactly where the model description has no variable of its type.
+fn getters_know_exactly_the_described_references<M: FmuModel>() {
+    let model = M::new();
+    let last = M::VARIABLES
+        .iter()
+        .map(|v| v.value_reference)
+        .max()
+        .unwrap();
+    for vr in (0..=last + 3).chain([u32::MAX]) {
+        let described = |t| M::lookup(t, vr).is_some();
+        let (real, int, boolean) = (
+            model.get_real(vr).is_some(),
+            model.get_integer(vr).is_some(),
+            model.get_boolean(vr).is_some(),
+        );
+        assert_eq!(
+            real,
+            described(ValueType::Real),
+            "{}: Real {vr}",
+            M::MODEL_IDENTIFIER
+        );
+        assert_eq!(
+            int,
+            described(ValueType::Integer),
+            "{}: Integer {vr}",
+            M::MODEL_IDENTIFIER
+        );
+        assert_eq!(
+            boolean,
+            described(ValueType::Boolean),
+            "{}: Boolean {vr}",
+            M::MODEL_IDENTIFIER
+        );
+    }
+}
+
+#[test]
+fn every_getter_knows_exactly_the_references_its_model_description_has() {
+    use hydro_pismc::fmus::pass_through::{PassThroughController, PassThroughPlant};
+    getters_know_exactly_the_described_references::<HydraulicManipulator>();
+    getters_know_exactly_the_described_references::<PismcController>();
+    getters_know_exactly_the_described_references::<PassThroughPlant>();
+    getters_know_exactly_the_described_references::<PassThroughController>();
 }

@@ -174,7 +174,7 @@ impl<M: FmuModel> Instance<M> {
                 )
         });
         for v in computed {
-            let value = model.get_real(v.value_reference);
+            let value = model.get_real(v.value_reference).unwrap_or(f64::NAN);
             if !value.is_finite() {
                 return Err(format!(
                     "{} would be {value} at the start (check the parameters)",
@@ -218,7 +218,7 @@ impl<M: FmuModel> Instance<M> {
         function: &str,
         vrs: &[u32],
         out: &mut [T],
-        get: impl Fn(&M, u32) -> T,
+        get: impl Fn(&M, u32) -> Option<T>,
     ) -> Result<(), Failure> {
         self.require(Call::Get, function)?;
         // In initialization mode the initial unknowns are what exitInitializationMode would
@@ -237,10 +237,7 @@ impl<M: FmuModel> Instance<M> {
             &self.model
         };
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            if M::lookup(value_type, vr).is_none() {
-                return Err(unknown_reference::<M>(function, value_type, vr));
-            }
-            *o = get(model, vr);
+            *o = get(model, vr).ok_or_else(|| unknown_reference::<M>(function, value_type, vr))?;
         }
         Ok(())
     }
@@ -459,11 +456,13 @@ fn validate_snapshot<M: FmuModel>(s: &Snapshot<M>) -> Result<(), String> {
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
             continue;
         }
+        let vr = v.value_reference;
         let value = match v.value_type {
-            ValueType::Real => s.model.get_real(v.value_reference),
-            ValueType::Integer => f64::from(s.model.get_integer(v.value_reference)),
-            ValueType::Boolean => f64::from(u8::from(s.model.get_boolean(v.value_reference))),
-        };
+            ValueType::Real => s.model.get_real(vr),
+            ValueType::Integer => s.model.get_integer(vr).map(f64::from),
+            ValueType::Boolean => s.model.get_boolean(vr).map(|b| f64::from(u8::from(b))),
+        }
+        .ok_or_else(|| format!("{}: the model does not know its own reference {vr}", v.name))?;
         v.check_range(value)?;
         if v.value_type == ValueType::Real {
             s.model.check_real(v.value_reference, value)?;

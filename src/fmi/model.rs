@@ -18,14 +18,16 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// A fresh model; the layer then writes every XML start value through the setters.
     fn new() -> Self;
 
-    // Value access. `vr` is known to be a variable of that type (the layer looked it up).
-    fn get_real(&self, vr: u32) -> f64;
+    // Value access. A getter answers `None` exactly when no variable of its type has `vr`: it
+    // resolves the reference through the same generated table as `lookup`, so fmi2GetXXX
+    // resolves each reference once. A setter's `vr` is known to be settable (the layer checked).
+    fn get_real(&self, vr: u32) -> Option<f64>;
     fn set_real(&mut self, vr: u32, value: f64);
-    fn get_integer(&self, _vr: u32) -> i32 {
-        0
+    fn get_integer(&self, _vr: u32) -> Option<i32> {
+        None
     }
     fn set_integer(&mut self, _vr: u32, _value: i32) {}
-    fn get_boolean(&self, vr: u32) -> bool;
+    fn get_boolean(&self, vr: u32) -> Option<bool>;
     fn set_boolean(&mut self, _vr: u32, _value: bool) {}
 
     /// Checks beyond the XML's [min, max] (a strict `> 0`, say), before anything is written.

@@ -100,13 +100,10 @@ impl FmuModel for HydraulicManipulator {
     }
 
     #[inline]
-    fn get_real(&self, vr: u32) -> f64 {
+    fn get_real(&self, vr: u32) -> Option<f64> {
         let ng = self.plant.params.actuator.ng;
         let x = &self.plant.state;
-        let Some(var) = Real::from_value_reference(vr) else {
-            return f64::NAN;
-        };
-        match var {
+        Some(match Real::from_value_reference(vr)? {
             Real::U(i) => self.plant.u[i],
             Real::ThetaM(i) => x.theta_m[i],
             Real::OmegaM(i) => x.omega_m[i],
@@ -120,7 +117,7 @@ impl FmuModel for HydraulicManipulator {
             Real::Payload | PHYSICAL_PARAMETERS!() => {
                 parameter(&self.plant.params, vars::real_name(vr))
             }
-        }
+        })
     }
 
     #[inline]
@@ -146,12 +143,11 @@ impl FmuModel for HydraulicManipulator {
         }
     }
 
-    fn get_boolean(&self, vr: u32) -> bool {
-        match Boolean::from_value_reference(vr) {
-            Some(Boolean::LimitExcursion(i)) => self.limit_excursion[i],
-            Some(Boolean::PressureSaturated(i)) => self.pressure_saturated[i],
-            None => false,
-        }
+    fn get_boolean(&self, vr: u32) -> Option<bool> {
+        Some(match Boolean::from_value_reference(vr)? {
+            Boolean::LimitExcursion(i) => self.limit_excursion[i],
+            Boolean::PressureSaturated(i) => self.pressure_saturated[i],
+        })
     }
 
     #[inline]

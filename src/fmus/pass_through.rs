@@ -49,22 +49,19 @@ impl FmuModel for PassThroughPlant {
         }
     }
 
-    fn get_real(&self, vr: u32) -> f64 {
+    fn get_real(&self, vr: u32) -> Option<f64> {
         use plant_vars::Real;
-        match Real::from_value_reference(vr) {
-            Some(Real::U(i)) => self.u[i],
-            Some(Real::Payload) => self.payload,
-            Some(
-                Real::ThetaM(i)
-                | Real::OmegaM(i)
-                | Real::AlphaM(i)
-                | Real::Theta(i)
-                | Real::Omega(i)
-                | Real::PL(i)
-                | Real::Tau(i),
-            ) => self.y[i],
-            None => f64::NAN,
-        }
+        Some(match Real::from_value_reference(vr)? {
+            Real::U(i) => self.u[i],
+            Real::Payload => self.payload,
+            Real::ThetaM(i)
+            | Real::OmegaM(i)
+            | Real::AlphaM(i)
+            | Real::Theta(i)
+            | Real::Omega(i)
+            | Real::PL(i)
+            | Real::Tau(i) => self.y[i],
+        })
     }
 
     fn set_real(&mut self, vr: u32, value: f64) {
@@ -77,11 +74,9 @@ impl FmuModel for PassThroughPlant {
         }
     }
 
-    fn get_boolean(&self, vr: u32) -> bool {
-        use plant_vars::Boolean;
-        match Boolean::from_value_reference(vr) {
-            Some(Boolean::LimitExcursion(_) | Boolean::PressureSaturated(_)) | None => false,
-        }
+    fn get_boolean(&self, vr: u32) -> Option<bool> {
+        // The limit and clamp flags of the real plant: a pass-through never raises them.
+        plant_vars::Boolean::from_value_reference(vr).map(|_| false)
     }
 
     fn initialize(&mut self, _start_time: f64, _log: &Logger) -> Result<(), String> {
@@ -117,12 +112,9 @@ impl FmuModel for PassThroughController {
         }
     }
 
-    fn get_real(&self, vr: u32) -> f64 {
+    fn get_real(&self, vr: u32) -> Option<f64> {
         use controller_vars::Real;
-        let Some(var) = Real::from_value_reference(vr) else {
-            return f64::NAN;
-        };
-        match var {
+        Some(match Real::from_value_reference(vr)? {
             Real::ThetaM(i) => self.inputs[0][i],
             Real::OmegaM(i) => self.inputs[1][i],
             Real::AlphaM(i) => self.inputs[2][i],
@@ -135,7 +127,7 @@ impl FmuModel for PassThroughController {
             Real::ThetaD(i) => self.outputs[2][i],
             Real::E(i) => self.outputs[3][i],
             Real::UMax => self.u_max,
-        }
+        })
     }
 
     fn set_real(&mut self, vr: u32, value: f64) {
@@ -158,10 +150,9 @@ impl FmuModel for PassThroughController {
         *slot = value;
     }
 
-    fn get_integer(&self, vr: u32) -> i32 {
-        match controller_vars::Integer::from_value_reference(vr) {
-            Some(controller_vars::Integer::Law) => self.law,
-            None => 0,
+    fn get_integer(&self, vr: u32) -> Option<i32> {
+        match controller_vars::Integer::from_value_reference(vr)? {
+            controller_vars::Integer::Law => Some(self.law),
         }
     }
 
@@ -173,8 +164,9 @@ impl FmuModel for PassThroughController {
         }
     }
 
-    fn get_boolean(&self, _vr: u32) -> bool {
-        false
+    fn get_boolean(&self, vr: u32) -> Option<bool> {
+        // The pass-through controller has no Boolean variables; the table says so.
+        controller_vars::Boolean::from_value_reference(vr).map(|b| match b {})
     }
 
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {

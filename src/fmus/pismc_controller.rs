@@ -278,12 +278,10 @@ impl FmuModel for PismcController {
     }
 
     #[inline]
-    fn get_real(&self, vr: u32) -> f64 {
-        let Some(var) = Real::from_value_reference(vr) else {
-            return f64::NAN;
-        };
+    fn get_real(&self, vr: u32) -> Option<f64> {
+        let var = Real::from_value_reference(vr)?;
         let cert = || self.design.as_ref().map(|d| &d.certificate);
-        match var {
+        Some(match var {
             Real::ThetaM(i) => self.theta_m[i],
             Real::OmegaM(i) => self.omega_m[i],
             Real::AlphaM(i) => self.alpha_m[i],
@@ -312,7 +310,7 @@ impl FmuModel for PismcController {
             Real::GammaMin(i) => cert().map_or(0.0, |c| c.gamma_min[i]),
             Real::GammaEffective(i) => self.gamma_effective[i],
             PHYSICAL_PARAMETERS!() => parameter(&self.params, vars::real_name(vr)),
-        }
+        })
     }
 
     #[inline]
@@ -356,10 +354,9 @@ impl FmuModel for PismcController {
         *slot = value;
     }
 
-    fn get_integer(&self, vr: u32) -> i32 {
-        match Integer::from_value_reference(vr) {
-            Some(Integer::Law) => self.law as i32,
-            None => 0,
+    fn get_integer(&self, vr: u32) -> Option<i32> {
+        match Integer::from_value_reference(vr)? {
+            Integer::Law => Some(self.law as i32),
         }
     }
 
@@ -374,15 +371,14 @@ impl FmuModel for PismcController {
         }
     }
 
-    fn get_boolean(&self, vr: u32) -> bool {
-        match Boolean::from_value_reference(vr) {
-            Some(Boolean::ClipPerComponent) => self.clip_per_component,
-            Some(Boolean::NominalAtGoal) => self.nominal_at_goal,
-            Some(Boolean::ExternalReference) => self.external_reference,
-            Some(Boolean::GammaFromCertificate) => self.gamma_from_certificate,
-            Some(Boolean::GammaCertified) => self.gamma_certified,
-            None => false,
-        }
+    fn get_boolean(&self, vr: u32) -> Option<bool> {
+        Some(match Boolean::from_value_reference(vr)? {
+            Boolean::ClipPerComponent => self.clip_per_component,
+            Boolean::NominalAtGoal => self.nominal_at_goal,
+            Boolean::ExternalReference => self.external_reference,
+            Boolean::GammaFromCertificate => self.gamma_from_certificate,
+            Boolean::GammaCertified => self.gamma_certified,
+        })
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) {
