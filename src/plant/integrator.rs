@@ -35,6 +35,10 @@ pub fn rk4_step_from<const N: usize>(
 /// would then take 4 steps. Ratios within a relative 1e-9 above an integer round down to it
 /// (the sub-step is then longer than `max_step` by at most that fraction, which is harmless).
 pub fn substep_count(h: f64, max_step: f64) -> usize {
+    if h <= max_step {
+        // The usual co-simulation step: no division at the head of the step's dependent chain.
+        return 1;
+    }
     let r = h / max_step;
     if r.is_nan() || r <= 1.0 {
         // h ≤ max_step, h ≤ 0 or NaN: one step (of length h) is the only sensible answer.
@@ -67,7 +71,8 @@ pub fn integrate_from<const N: usize>(
     max_step: f64,
 ) -> (SVector<f64, N>, usize) {
     let n = substep_count(h, max_step);
-    let dt = h / n as f64;
+    // h / 1 is h exactly: a single sub-step needs no division.
+    let dt = if n == 1 { h } else { h / n as f64 };
     let mut y = *x;
     let mut k1 = first_slope;
     for _ in 0..n {

@@ -134,7 +134,7 @@ impl Plant {
             && h >= 0.0
             && max_step.is_finite()
             && max_step > 0.0
-            && h / max_step <= MAX_SUBSTEPS;
+            && (h <= max_step || h / max_step <= MAX_SUBSTEPS);
         if !valid {
             return Err(PlantError::InvalidStep { h, max_step });
         }
