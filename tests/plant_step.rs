@@ -93,3 +93,22 @@ fn state_and_params_round_trip_through_serde() {
     let bytes = postcard::to_allocvec(&p).unwrap();
     assert_eq!(postcard::from_bytes::<PlantParams>(&bytes).unwrap(), p);
 }
+
+/// A gear ratio whose square overflows (ng is only required to be > 0) must give a non-finite
+/// acceleration and a refused step, not a panic: found by the `fmu_state` fuzz target, where
+/// scaling M as a whole turned its structural zeros into 0 · ∞ = NaN and tripped the
+/// waist-decoupled solve's structure check.
+#[test]
+fn an_overflowing_gear_ratio_is_refused_not_a_panic() {
+    let mut params = PlantParams::default();
+    params.actuator.ng = 1e200;
+    let state = PlantState {
+        theta_m: Vector3::new(1e-200, -2e-200, 3e-200),
+        omega_m: Vector3::zeros(),
+        p_l: Vector3::new(1e6, 2e6, -1e6),
+    };
+    let mut plant = Plant::new(params, state);
+    assert!(!plant.alpha_m().iter().all(|v| v.is_finite()));
+    assert_eq!(plant.step(1e-4, 1e-4), Err(PlantError::NonFinite));
+    assert_eq!(plant.state, state);
+}

@@ -6,7 +6,7 @@
 //! The first line is the motor torque balance with the link torque T = M θ̈ + c + g, θ̈ = ng θ̈m,
 //! substituted: it needs no derivative of M and makes θ̈m an algebraic function of the state.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::actuator::{flow_gain_from, orifice_coefficient, spool_displacement};
 use super::arm::{gravity, ArmCoefficients, ArmDynamics};
@@ -41,8 +41,7 @@ impl Dynamics {
         let a = &self.actuator;
         let ng = a.ng;
         let arm = self.arm.evaluate(&(x.theta_m * ng), &(x.omega_m * ng));
-        // Reflected inertia: the motor sees the link inertia divided by the gear ratio squared.
-        let lhs = arm.m * (ng * ng) + nalgebra::Matrix3::identity() * a.jm;
+        let lhs = reflected_inertia(&arm.m, ng, a.jm);
         let cube = x.theta_m.map(|t| t * t * t);
         let rhs = x.p_l * a.dm
             - x.omega_m * a.bm
@@ -90,6 +89,28 @@ impl Dynamics {
             p_l: self.pressure_rate(x, u),
         }
     }
+}
+
+/// Jm I + ng² M: the motor sees the link inertia divided by the gear ratio squared.
+///
+/// Built entry by entry so that M's structural zeros (M12 = M13 = 0) stay exact zeros for any
+/// parameter values: scaling the whole matrix would turn them into 0 · ∞ = NaN when ng² overflows,
+/// and the waist-decoupled solve relies on them. The other entries are the same bits as
+/// `M * ng² + Jm I`.
+fn reflected_inertia(m: &Matrix3<f64>, ng: f64, jm: f64) -> Matrix3<f64> {
+    let ng2 = ng * ng;
+    let (m11, m22, m23, m33) = (m[(0, 0)], m[(1, 1)], m[(1, 2)], m[(2, 2)]);
+    Matrix3::new(
+        m11 * ng2 + jm,
+        0.0,
+        0.0,
+        0.0,
+        m22 * ng2 + jm,
+        m23 * ng2,
+        0.0,
+        m23 * ng2,
+        m33 * ng2 + jm,
+    )
 }
 
 /// θ̈m: motor accelerations (see [`Dynamics`] to evaluate many states of one parameter set).
