@@ -174,7 +174,7 @@ impl<M: FmuModel> Instance<M> {
                 )
         });
         for v in computed {
-            let value = model.get_real(v.value_reference).unwrap_or(f64::NAN);
+            let value = value_of(&model, v)?;
             if !value.is_finite() {
                 return Err(format!(
                     "{} would be {value} at the start (check the parameters)",
@@ -447,6 +447,18 @@ fn with_start_values<M: FmuModel>(mut model: M) -> M {
     model
 }
 
+/// The value of one of the model's own variables, as a number (Booleans 0/1). A getter that does
+/// not know a reference its table lists is a bug in the model, reported rather than hidden.
+fn value_of<M: FmuModel>(model: &M, v: &Variable) -> Result<f64, String> {
+    let vr = v.value_reference;
+    match v.value_type {
+        ValueType::Real => model.get_real(vr),
+        ValueType::Integer => model.get_integer(vr).map(f64::from),
+        ValueType::Boolean => model.get_boolean(vr).map(|b| f64::from(u8::from(b))),
+    }
+    .ok_or_else(|| format!("{}: the model does not know its own reference {vr}", v.name))
+}
+
 /// A decoded state must satisfy what `fmi2SetXXX` would have enforced, plus the model's rules.
 fn validate_snapshot<M: FmuModel>(s: &Snapshot<M>) -> Result<(), String> {
     if !s.time.is_finite() || !s.start_time.is_finite() {
@@ -456,13 +468,7 @@ fn validate_snapshot<M: FmuModel>(s: &Snapshot<M>) -> Result<(), String> {
         if !matches!(v.causality, Causality::Parameter | Causality::Input) {
             continue;
         }
-        let vr = v.value_reference;
-        let value = match v.value_type {
-            ValueType::Real => s.model.get_real(vr),
-            ValueType::Integer => s.model.get_integer(vr).map(f64::from),
-            ValueType::Boolean => s.model.get_boolean(vr).map(|b| f64::from(u8::from(b))),
-        }
-        .ok_or_else(|| format!("{}: the model does not know its own reference {vr}", v.name))?;
+        let value = value_of(&s.model, v)?;
         v.check_range(value)?;
         if v.value_type == ValueType::Real {
             s.model.check_real(v.value_reference, value)?;

@@ -191,11 +191,10 @@ impl FmuModel for HydraulicManipulator {
     fn check_step(&self, h: f64) -> Result<(), String> {
         // ceil(h / max_step) > 1e8 exactly when h / max_step > 1e8: no ceil on the per-step path,
         // and no division either when h ≤ max_step (the usual step).
-        let ratio = h / self.max_step;
-        if h > self.max_step && ratio > 1e8 {
+        if h > self.max_step && h / self.max_step > 1e8 {
             return Err(format!(
                 "communicationStepSize = {h} would take {:e} RK4 sub-steps of integrator.max_step = {}; refusing rather than hanging",
-                ratio.ceil(),
+                (h / self.max_step).ceil(),
                 self.max_step
             ));
         }

@@ -41,7 +41,7 @@ pub fn substep_count(h: f64, max_step: f64) -> usize {
     }
     let r = h / max_step;
     if r.is_nan() || r <= 1.0 {
-        // h ≤ max_step, h ≤ 0 or NaN: one step (of length h) is the only sensible answer.
+        // h a rounding above max_step, or NaN: one step (of length h) is the only sensible answer.
         return 1;
     }
     let n = (r * (1.0 - 1e-9)).ceil();
