@@ -1,8 +1,9 @@
 //! Reads every `modelDescription/*.xml` (the single source of truth for variables) and generates,
 //! per FMU, `OUT_DIR/<modelIdentifier>_variables.rs`: the GUID, the variable metadata table the
-//! FMI layer checks every call against, and one enum per value type whose variants the model code
-//! must match exhaustively. A variable added to the XML without code, or code naming a variable the
-//! XML lacks, therefore fails the build. The GUID is a hash of the XML's content; a stale one fails
+//! FMI layer checks every call against, one enum per value type whose variants the model code
+//! must match exhaustively, and `Io`, the flat block of Real inputs and outputs that fmi2GetReal and
+//! fmi2SetReal move by slot (outputs written only as a whole `Outputs` struct). A variable added to
+//! the XML without code, or code naming a variable the XML lacks, therefore fails the build. The GUID is a hash of the XML's content; a stale one fails
 //! the build too, with the value to write.
 
 use serde::Deserialize;
@@ -204,6 +205,8 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
     // (type enum, variant) -> its members' (value reference, array index)
     let mut variants: BTreeMap<(&str, String), Vec<Member>> = BTreeMap::new();
     let mut seen = BTreeMap::new();
+    // The Real inputs and outputs, in document order: the slots of the generated `Io` block.
+    let mut io: Vec<IoMember> = Vec::new();
     for v in &md.model_variables.variables {
         let (kind, attrs) = match (&v.real, &v.integer, &v.boolean, &v.enumeration) {
             (Some(a), None, None, None) => ("Real", a),
@@ -299,6 +302,14 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
             .or_default()
             .push((v.value_reference, seen.len() - 1));
         let (base, index) = split_name(&v.name);
+        if api == "Real" && matches!(causality, "input" | "output") {
+            io.push(IoMember {
+                vr: v.value_reference,
+                base: base.clone(),
+                index,
+                causality: causality.to_string(),
+            });
+        }
         variants
             .entry((api, variant_name(&base)))
             .or_default()
@@ -347,7 +358,15 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
         )
         .expect("write");
 
-        let of_type: Vec<_> = variants.iter().filter(|((a, _), _)| *a == api).collect();
+        // Real inputs and outputs live in the `Io` block, not in the model's getter and setter.
+        let is_io =
+            |variant: &str| api == "Real" && io.iter().any(|m| variant_name(&m.base) == variant);
+        let all_of_type: Vec<_> = variants.iter().filter(|((a, _), _)| *a == api).collect();
+        let of_type: Vec<_> = all_of_type
+            .iter()
+            .copied()
+            .filter(|((_, variant), _)| !is_io(variant))
+            .collect();
         writeln!(
             code,
             "\n/// The {api} variables; arrays carry their 0-based index.\n\
@@ -396,7 +415,7 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
             list = by_vr.join(", "),
         )
         .expect("write");
-        for ((_, variant), members) in &of_type {
+        for ((_, variant), members) in &all_of_type {
             if members[0].1.is_some() {
                 writeln!(
                     code,
@@ -408,5 +427,107 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
             }
         }
     }
+    code.push_str(&generate_io(&io));
+    code
+}
+
+/// A Real input or output: a slot of the generated `Io` block.
+struct IoMember {
+    vr: u32,
+    base: String,
+    index: Option<usize>,
+    causality: String,
+}
+
+/// `Io`, the flat block of Real inputs and outputs (slots in document order), a getter per
+/// input or output, `Outputs` with `Io::publish`, and `io_slot`, the value reference -> slot table
+/// fmi2GetReal/SetReal index by. A model writes its outputs only as a whole `Outputs` literal, so
+/// an output added to the XML without code fails the build, as a variable missing from a match does.
+fn generate_io(io: &[IoMember]) -> String {
+    // (base, causality, slots in index order, is an array)
+    let mut groups: Vec<(&str, &str, Vec<usize>, bool)> = Vec::new();
+    for (slot, m) in io.iter().enumerate() {
+        match groups.iter_mut().find(|g| g.0 == m.base) {
+            Some(g) => g.2.push(slot),
+            None => groups.push((&m.base, &m.causality, vec![slot], m.index.is_some())),
+        }
+    }
+    for g in &mut groups {
+        g.2.sort_by_key(|&slot| io[slot].index);
+    }
+    let field = |base: &str| base.replace('.', "_").to_ascii_lowercase();
+    let ty = |slots: &[usize], array: bool| {
+        if array {
+            format!("[f64; {}]", slots.len())
+        } else {
+            "f64".to_string()
+        }
+    };
+    let mut code = format!(
+        "\n/// Number of Real inputs and outputs: the slots of [`Io`].\n\
+         pub const IO_LEN: usize = {n};\n\n\
+         /// The Real inputs and outputs in one flat block, slots in document order: the FMI layer\n\
+         /// moves them by slot (one table load and one copy per value); the model reads them with\n\
+         /// the getters below and writes its outputs with [`Io::publish`].\n\
+         #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]\n\
+         pub struct Io(nalgebra::SVector<f64, IO_LEN>);\n\n\
+         impl Default for Io {{\n    fn default() -> Self {{\n        Io(nalgebra::SVector::zeros())\n    }}\n}}\n\n\
+         /// Every Real output: what [`Io::publish`] writes.\n\
+         #[derive(Clone, Copy, Debug, PartialEq)]\npub struct Outputs {{\n",
+        n = io.len()
+    );
+    for (base, _, slots, array) in groups.iter().filter(|g| g.1 == "output") {
+        writeln!(code, "    pub {}: {},", field(base), ty(slots, *array)).expect("write");
+    }
+    code.push_str(
+        "}\n\n#[allow(dead_code)]\nimpl Io {\n\
+         \x20   pub fn as_slice(&self) -> &[f64] {\n        self.0.as_slice()\n    }\n\n\
+         \x20   pub fn as_mut_slice(&mut self) -> &mut [f64] {\n        self.0.as_mut_slice()\n    }\n\n\
+         \x20   /// Writes every output.\n    #[inline]\n    pub fn publish(&mut self, o: &Outputs) {\n",
+    );
+    for (base, _, slots, array) in groups.iter().filter(|g| g.1 == "output") {
+        for (i, slot) in slots.iter().enumerate() {
+            let value = if *array {
+                format!("o.{}[{i}]", field(base))
+            } else {
+                format!("o.{}", field(base))
+            };
+            writeln!(code, "        self.0[{slot}] = {value};").expect("write");
+        }
+    }
+    code.push_str("    }\n");
+    for (base, causality, slots, array) in &groups {
+        let value = if *array {
+            let reads: Vec<String> = slots.iter().map(|s| format!("self.0[{s}]")).collect();
+            format!("[{}]", reads.join(", "))
+        } else {
+            format!("self.0[{}]", slots[0])
+        };
+        writeln!(
+            code,
+            "\n    /// `{base}` ({causality}).\n    #[inline]\n    pub fn {}(&self) -> {} {{\n        {value}\n    }}",
+            field(base),
+            ty(slots, *array)
+        )
+        .expect("write");
+    }
+    code.push_str("}\n");
+    let mut slot_by_vr = vec![u16::MAX; io.iter().map(|m| m.vr as usize + 1).max().unwrap_or(0)];
+    for (slot, m) in io.iter().enumerate() {
+        slot_by_vr[m.vr as usize] =
+            u16::try_from(slot).expect("fewer than 65535 inputs and outputs");
+    }
+    writeln!(
+        code,
+        "\n/// Real value reference -> slot in [`Io`] ({} = not a Real input or output).\n\
+         static REAL_IO_SLOT: [u16; {}] = {slot_by_vr:?};\n\n\
+         /// The [`Io`] slot of a Real input or output (`None` for every other reference).\n\
+         #[inline]\npub fn io_slot(vr: u32) -> Option<usize> {{\n\
+         \x20   let slot = *REAL_IO_SLOT.get(usize::try_from(vr).ok()?)?;\n\
+         \x20   (slot != u16::MAX).then_some(usize::from(slot))\n}}",
+        u16::MAX,
+        slot_by_vr.len()
+    )
+    .expect("write");
     code
 }

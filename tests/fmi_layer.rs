@@ -354,17 +354,31 @@ fn an_initialization_whose_outputs_are_not_finite_is_refused() {
     assert!(out[0].is_finite());
 }
 
-/// fmi2GetXXX resolves each reference once, through the model's getter: so every getter must
-/// answer `None` exactly where the model description has no variable of its type.
+/// fmi2GetXXX resolves each reference once: a Real input or output through the generated `Io`
+/// slot table, every other variable through the model's getter. So `io_slot` must answer exactly
+/// for the XML's Real inputs and outputs (each its own slot, covering the block), and every getter
+/// exactly for the rest of its type.
 fn getters_know_exactly_the_described_references<M: FmuModel>() {
+    use hydro_pismc::fmi::variables::Causality;
     let model = M::new();
     let last = M::VARIABLES
         .iter()
         .map(|v| v.value_reference)
         .max()
         .unwrap();
+    let mut slots = Vec::new();
     for vr in (0..=last + 3).chain([u32::MAX]) {
         let described = |t| M::lookup(t, vr).is_some();
+        let io = M::lookup(ValueType::Real, vr)
+            .is_some_and(|v| matches!(v.causality, Causality::Input | Causality::Output));
+        let slot = M::io_slot(vr);
+        assert_eq!(
+            slot.is_some(),
+            io,
+            "{}: Io slot of {vr}",
+            M::MODEL_IDENTIFIER
+        );
+        slots.extend(slot);
         let (real, int, boolean) = (
             model.get_real(vr).is_some(),
             model.get_integer(vr).is_some(),
@@ -372,7 +386,7 @@ fn getters_know_exactly_the_described_references<M: FmuModel>() {
         );
         assert_eq!(
             real,
-            described(ValueType::Real),
+            described(ValueType::Real) && !io,
             "{}: Real {vr}",
             M::MODEL_IDENTIFIER
         );
@@ -389,6 +403,13 @@ fn getters_know_exactly_the_described_references<M: FmuModel>() {
             M::MODEL_IDENTIFIER
         );
     }
+    slots.sort();
+    assert_eq!(
+        slots,
+        (0..model.io().len()).collect::<Vec<_>>(),
+        "{}: the Io slots are not one per input and output",
+        M::MODEL_IDENTIFIER
+    );
 }
 
 #[test]
@@ -398,4 +419,39 @@ fn every_getter_knows_exactly_the_references_its_model_description_has() {
     getters_know_exactly_the_described_references::<PismcController>();
     getters_know_exactly_the_described_references::<PassThroughPlant>();
     getters_know_exactly_the_described_references::<PassThroughController>();
+}
+
+/// The controller's outputs after exitInitializationMode are its sample at the start time (FMI 2.0:
+/// outputs are defined once initialization is done), the same values its first doStep from the
+/// same inputs computes and holds; only ξ differs, and it is not an output.
+#[test]
+fn the_controller_outputs_after_initialization_are_its_sample_at_the_start() {
+    type C = PismcController;
+    let cvr = |name: &str| {
+        C::VARIABLES
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .value_reference
+    };
+    let names = |bases: &[&str]| -> Vec<u32> {
+        bases
+            .iter()
+            .flat_map(|b| (1..=3).map(move |i| cvr(&format!("{b}[{i}]"))))
+            .collect()
+    };
+    let inputs = names(&["theta_m", "omega_m", "alpha_m"]);
+    let outputs = names(&["u", "sigma", "theta_d", "e"]);
+    let x = [0.02, -0.01, 0.03, 0.1, 0.0, -0.2, 1.0, 2.0, -1.0];
+    let mut c = Instance::<C>::new(Logger::silent());
+    c.set_reals(&inputs, &x).unwrap();
+    c.enter_initialization_mode().unwrap();
+    c.exit_initialization_mode().unwrap();
+    let mut at_init = [0.0; 12];
+    c.get_reals(&outputs, &mut at_init).unwrap();
+    c.do_step(0.0, 1e-3).unwrap();
+    let mut after_step = [0.0; 12];
+    c.get_reals(&outputs, &mut after_step).unwrap();
+    assert_eq!(at_init, after_step);
+    assert!(at_init[..3].iter().all(|u| *u != 0.0), "{at_init:?}");
 }

@@ -243,7 +243,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), Failure> {
-        self.get_values(ValueType::Real, "fmi2GetReal", vrs, out, M::get_real)
+        self.get_values(ValueType::Real, "fmi2GetReal", vrs, out, real_of)
     }
 
     pub fn get_integers(&self, vrs: &[u32], out: &mut [i32]) -> Result<(), Failure> {
@@ -307,7 +307,7 @@ impl<M: FmuModel> Instance<M> {
             vrs,
             values,
             M::check_real,
-            M::set_real,
+            set_real_of,
         )
     }
 
@@ -432,6 +432,28 @@ impl From<bool> for Number {
     }
 }
 
+/// A Real's value: from the `Io` block for an input or output, else from the model's getter.
+#[inline]
+fn real_of<M: FmuModel>(model: &M, vr: u32) -> Option<f64> {
+    match M::io_slot(vr) {
+        Some(slot) => model.io().get(slot).copied(),
+        None => model.get_real(vr),
+    }
+}
+
+/// Writes a Real that the layer has checked: into the `Io` block, or through the model's setter.
+#[inline]
+fn set_real_of<M: FmuModel>(model: &mut M, vr: u32, value: f64) {
+    match M::io_slot(vr) {
+        Some(slot) => {
+            if let Some(v) = model.io_mut().get_mut(slot) {
+                *v = value;
+            }
+        }
+        None => model.set_real(vr, value),
+    }
+}
+
 fn with_start_values<M: FmuModel>(mut model: M) -> M {
     for v in M::VARIABLES {
         let Some(start) = v.start else { continue };
@@ -439,7 +461,7 @@ fn with_start_values<M: FmuModel>(mut model: M) -> M {
             continue;
         }
         match v.value_type {
-            ValueType::Real => model.set_real(v.value_reference, start),
+            ValueType::Real => set_real_of(&mut model, v.value_reference, start),
             ValueType::Integer => model.set_integer(v.value_reference, start as i32),
             ValueType::Boolean => model.set_boolean(v.value_reference, start != 0.0),
         }
@@ -452,7 +474,7 @@ fn with_start_values<M: FmuModel>(mut model: M) -> M {
 fn value_of<M: FmuModel>(model: &M, v: &Variable) -> Result<f64, String> {
     let vr = v.value_reference;
     match v.value_type {
-        ValueType::Real => model.get_real(vr),
+        ValueType::Real => real_of(model, vr),
         ValueType::Integer => model.get_integer(vr).map(f64::from),
         ValueType::Boolean => model.get_boolean(vr).map(|b| f64::from(u8::from(b))),
     }

@@ -18,9 +18,19 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// A fresh model; the layer then writes every XML start value through the setters.
     fn new() -> Self;
 
-    // Value access. A getter answers `None` exactly when no variable of its type has `vr`: it
-    // resolves the reference through the same generated table as `lookup`, so fmi2GetXXX
-    // resolves each reference once. A setter's `vr` is known to be settable (the layer checked).
+    /// The slot in [`FmuModel::io`] of a Real input or output: the generated `io_slot`.
+    fn io_slot(vr: u32) -> Option<usize>;
+
+    /// The Real inputs and outputs, the model's generated `Io` block as a slice: fmi2GetReal and
+    /// fmi2SetReal move them by slot, so the per-step values pass no getter or setter. The model
+    /// reads its inputs there and writes its outputs there (at initialization and every step).
+    fn io(&self) -> &[f64];
+    fn io_mut(&mut self) -> &mut [f64];
+
+    // Value access to every other variable. A getter answers `None` exactly when no variable of
+    // its type outside the `Io` block has `vr`: it resolves the reference through the generated
+    // table, so fmi2GetXXX resolves each reference once. A setter's `vr` is known to be settable
+    // (the layer checked).
     fn get_real(&self, vr: u32) -> Option<f64>;
     fn set_real(&mut self, vr: u32, value: f64);
     fn get_integer(&self, _vr: u32) -> Option<i32> {
@@ -72,6 +82,11 @@ macro_rules! generated_metadata {
             vr: u32,
         ) -> Option<&'static $crate::fmi::variables::Variable> {
             $vars::lookup(value_type, vr)
+        }
+
+        #[inline]
+        fn io_slot(vr: u32) -> Option<usize> {
+            $vars::io_slot(vr)
         }
     };
 }

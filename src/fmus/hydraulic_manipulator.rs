@@ -1,7 +1,8 @@
 //! The HydraulicManipulator FMU: the plant of MODEL.md §1–5 behind the FMI layer.
 //!
 //! Outputs are functions of the state only (no direct feedthrough from `u`), so they are computed
-//! once at initialization and after every step (one arm evaluation) and held until the next one.
+//! once at initialization and after every step (one arm evaluation) and held in the generated
+//! `Io` block until the next one; fmi2GetReal reads them there.
 
 use super::{parameter, set_parameter};
 use crate::fmi::logging::Message;
@@ -20,7 +21,7 @@ pub mod vars {
         "/HydraulicManipulator_variables.rs"
     ));
 }
-use vars::{Boolean, Real};
+use vars::{Boolean, Io, Outputs, Real};
 
 // The model's arrays are per joint; the XML must agree.
 const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::THETA0_LEN == 3);
@@ -28,20 +29,35 @@ const _: () = assert!(vars::LIMITEXCURSION_LEN == 3 && vars::PRESSURESATURATED_L
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct HydraulicManipulator {
-    /// Parameters, state and the held valve commands u.
+    /// Parameters and state; its valve commands u are the `Io` block's input, copied in for
+    /// each step.
     plant: Plant,
+    /// The input u and the held outputs (θm, ωm, θ̈m, θ, θ̇, PL and the link torque T).
+    io: Io,
     /// θ0: initial link angles (the arm starts at rest in equilibrium there).
     theta0: [f64; 3],
     /// Largest RK4 sub-step, s.
     max_step: f64,
-    /// Held outputs derived from the state: θ̈m and the link torque T.
-    alpha_m: [f64; 3],
-    tau: [f64; 3],
     limit_excursion: [bool; 3],
     pressure_saturated: [bool; 3],
 }
 
 impl HydraulicManipulator {
+    /// The held outputs of the current state, with its θ̈m and link torque T.
+    fn publish(&mut self, alpha_m: Vector3<f64>, tau: Vector3<f64>) {
+        let x = &self.plant.state;
+        let ng = self.plant.params.actuator.ng;
+        self.io.publish(&Outputs {
+            theta_m: x.theta_m.into(),
+            omega_m: x.omega_m.into(),
+            alpha_m: alpha_m.into(),
+            theta: (x.theta_m * ng).into(),
+            omega: (x.omega_m * ng).into(),
+            p_l: x.p_l.into(),
+            tau: tau.into(),
+        });
+    }
+
     /// Updates the limit and clamp flags from the plant after a step and logs where they change
     /// (once per excursion).
     fn report_edges(&mut self, time: f64, saturated: [bool; 3], log: &Logger) {
@@ -90,28 +106,24 @@ impl FmuModel for HydraulicManipulator {
     fn new() -> Self {
         HydraulicManipulator {
             plant: Plant::at_rest(PlantParams::default(), &Vector3::zeros()),
+            io: Io::default(),
             theta0: [0.0; 3],
             max_step: 1e-4,
-            alpha_m: [0.0; 3],
-            tau: [0.0; 3],
             limit_excursion: [false; 3],
             pressure_saturated: [false; 3],
         }
     }
 
-    #[inline]
+    fn io(&self) -> &[f64] {
+        self.io.as_slice()
+    }
+
+    fn io_mut(&mut self) -> &mut [f64] {
+        self.io.as_mut_slice()
+    }
+
     fn get_real(&self, vr: u32) -> Option<f64> {
-        let ng = self.plant.params.actuator.ng;
-        let x = &self.plant.state;
         Some(match Real::from_value_reference(vr)? {
-            Real::U(i) => self.plant.u[i],
-            Real::ThetaM(i) => x.theta_m[i],
-            Real::OmegaM(i) => x.omega_m[i],
-            Real::AlphaM(i) => self.alpha_m[i],
-            Real::Theta(i) => ng * x.theta_m[i],
-            Real::Omega(i) => ng * x.omega_m[i],
-            Real::PL(i) => x.p_l[i],
-            Real::Tau(i) => self.tau[i],
             Real::Theta0(i) => self.theta0[i],
             Real::IntegratorMaxStep => self.max_step,
             Real::Payload | PHYSICAL_PARAMETERS!() => {
@@ -120,26 +132,16 @@ impl FmuModel for HydraulicManipulator {
         })
     }
 
-    #[inline]
     fn set_real(&mut self, vr: u32, value: f64) {
         let Some(var) = Real::from_value_reference(vr) else {
             return;
         };
         match var {
-            Real::U(i) => self.plant.u[i] = value,
             Real::Theta0(i) => self.theta0[i] = value,
             Real::IntegratorMaxStep => self.max_step = value,
             Real::Payload | PHYSICAL_PARAMETERS!() => {
                 set_parameter(&mut self.plant.params, vars::real_name(vr), value)
             }
-            // Outputs are never settable; the layer refuses them before we get here.
-            Real::ThetaM(_)
-            | Real::OmegaM(_)
-            | Real::AlphaM(_)
-            | Real::Theta(_)
-            | Real::Omega(_)
-            | Real::PL(_)
-            | Real::Tau(_) => {}
         }
     }
 
@@ -178,11 +180,11 @@ impl FmuModel for HydraulicManipulator {
             ));
         }
         self.plant.state = state;
+        self.plant.u = Vector3::from(self.io.u());
         self.limit_excursion = [false; 3];
         self.pressure_saturated = [false; 3];
         let (alpha_m, tau) = motor_acceleration_and_link_torque(&params, &state);
-        self.alpha_m = alpha_m.into();
-        self.tau = tau.into();
+        self.publish(alpha_m, tau);
         let saturated = self.plant.pressure_saturated();
         self.report_edges(start_time, saturated, log);
         Ok(())
@@ -202,7 +204,8 @@ impl FmuModel for HydraulicManipulator {
     }
 
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), String> {
-        let alpha_m = Vector3::from(self.alpha_m);
+        self.plant.u = Vector3::from(self.io.u());
+        let alpha_m = Vector3::from(self.io.alpha_m());
         let (report, alpha_m, tau) = self
             .plant
             .step_with_outputs(h, self.max_step, Some(alpha_m))
@@ -213,17 +216,14 @@ impl FmuModel for HydraulicManipulator {
                     self.plant.u.as_slice()
                 )
             })?;
-        self.alpha_m = alpha_m.into();
-        self.tau = tau.into();
+        self.publish(alpha_m, tau);
         self.report_edges(time + h, report.pressure_saturated, log);
         Ok(())
     }
 
     fn validate(&self) -> Result<(), String> {
-        let finite = self.plant.state.is_finite()
-            && self.plant.u.iter().all(|v| v.is_finite())
-            && self.alpha_m.iter().chain(&self.tau).all(|v| v.is_finite());
-        if !finite {
+        // The inputs were range-checked by the layer; the held outputs must be finite too.
+        if !(self.plant.state.is_finite() && self.io.as_slice().iter().all(|v| v.is_finite())) {
             return Err("the state is not finite".into());
         }
         Ok(())

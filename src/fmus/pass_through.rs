@@ -33,9 +33,8 @@ const _: () = assert!(controller_vars::U_LEN == 3 && controller_vars::THETAM_LEN
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PassThroughPlant {
     payload: f64,
-    u: [f64; 3],
-    /// The held outputs: every Real output of joint i is `y[i]`.
-    y: [f64; 3],
+    /// The input u and the held outputs.
+    io: plant_vars::Io,
 }
 
 impl FmuModel for PassThroughPlant {
@@ -44,33 +43,30 @@ impl FmuModel for PassThroughPlant {
     fn new() -> Self {
         PassThroughPlant {
             payload: 0.0,
-            u: [0.0; 3],
-            y: [0.0; 3],
+            io: plant_vars::Io::default(),
         }
+    }
+
+    fn io(&self) -> &[f64] {
+        self.io.as_slice()
+    }
+
+    fn io_mut(&mut self) -> &mut [f64] {
+        self.io.as_mut_slice()
     }
 
     fn get_real(&self, vr: u32) -> Option<f64> {
         use plant_vars::Real;
         Some(match Real::from_value_reference(vr)? {
-            Real::U(i) => self.u[i],
             Real::Payload => self.payload,
-            Real::ThetaM(i)
-            | Real::OmegaM(i)
-            | Real::AlphaM(i)
-            | Real::Theta(i)
-            | Real::Omega(i)
-            | Real::PL(i)
-            | Real::Tau(i) => self.y[i],
         })
     }
 
     fn set_real(&mut self, vr: u32, value: f64) {
         use plant_vars::Real;
         match Real::from_value_reference(vr) {
-            Some(Real::U(i)) => self.u[i] = value,
             Some(Real::Payload) => self.payload = value,
-            // Outputs: the layer refuses them before we get here.
-            _ => {}
+            None => {}
         }
     }
 
@@ -80,13 +76,28 @@ impl FmuModel for PassThroughPlant {
     }
 
     fn initialize(&mut self, _start_time: f64, _log: &Logger) -> Result<(), String> {
-        self.y = [0.0; 3];
+        self.publish([0.0; 3]);
         Ok(())
     }
 
     fn do_step(&mut self, _time: f64, _h: f64, _log: &Logger) -> Result<(), String> {
-        self.y = self.u;
+        self.publish(self.io.u());
         Ok(())
+    }
+}
+
+impl PassThroughPlant {
+    /// Every Real output of joint i becomes `y[i]`.
+    fn publish(&mut self, y: [f64; 3]) {
+        self.io.publish(&plant_vars::Outputs {
+            theta_m: y,
+            omega_m: y,
+            alpha_m: y,
+            theta: y,
+            omega: y,
+            p_l: y,
+            tau: y,
+        });
     }
 }
 
@@ -94,10 +105,9 @@ impl FmuModel for PassThroughPlant {
 pub struct PassThroughController {
     law: i32,
     u_max: f64,
-    /// Inputs: theta_m, omega_m, alpha_m, then theta_ref, omega_ref, alpha_ref, jerk_ref.
-    inputs: [[f64; 3]; 7],
-    /// Held outputs: u, sigma, theta_d, e.
-    outputs: [[f64; 3]; 4],
+    /// Inputs theta_m, omega_m, alpha_m, theta_ref, omega_ref, alpha_ref, jerk_ref; held outputs
+    /// u, sigma, theta_d, e.
+    io: controller_vars::Io,
 }
 
 impl FmuModel for PassThroughController {
@@ -107,47 +117,31 @@ impl FmuModel for PassThroughController {
         PassThroughController {
             law: 1,
             u_max: 10.0,
-            inputs: [[0.0; 3]; 7],
-            outputs: [[0.0; 3]; 4],
+            io: controller_vars::Io::default(),
         }
+    }
+
+    fn io(&self) -> &[f64] {
+        self.io.as_slice()
+    }
+
+    fn io_mut(&mut self) -> &mut [f64] {
+        self.io.as_mut_slice()
     }
 
     fn get_real(&self, vr: u32) -> Option<f64> {
         use controller_vars::Real;
         Some(match Real::from_value_reference(vr)? {
-            Real::ThetaM(i) => self.inputs[0][i],
-            Real::OmegaM(i) => self.inputs[1][i],
-            Real::AlphaM(i) => self.inputs[2][i],
-            Real::ThetaRef(i) => self.inputs[3][i],
-            Real::OmegaRef(i) => self.inputs[4][i],
-            Real::AlphaRef(i) => self.inputs[5][i],
-            Real::JerkRef(i) => self.inputs[6][i],
-            Real::U(i) => self.outputs[0][i],
-            Real::Sigma(i) => self.outputs[1][i],
-            Real::ThetaD(i) => self.outputs[2][i],
-            Real::E(i) => self.outputs[3][i],
             Real::UMax => self.u_max,
         })
     }
 
     fn set_real(&mut self, vr: u32, value: f64) {
         use controller_vars::Real;
-        let Some(var) = Real::from_value_reference(vr) else {
-            return;
-        };
-        let slot = match var {
-            Real::ThetaM(i) => &mut self.inputs[0][i],
-            Real::OmegaM(i) => &mut self.inputs[1][i],
-            Real::AlphaM(i) => &mut self.inputs[2][i],
-            Real::ThetaRef(i) => &mut self.inputs[3][i],
-            Real::OmegaRef(i) => &mut self.inputs[4][i],
-            Real::AlphaRef(i) => &mut self.inputs[5][i],
-            Real::JerkRef(i) => &mut self.inputs[6][i],
-            Real::UMax => &mut self.u_max,
-            // Outputs: the layer refuses them before we get here.
-            Real::U(_) | Real::Sigma(_) | Real::ThetaD(_) | Real::E(_) => return,
-        };
-        *slot = value;
+        match Real::from_value_reference(vr) {
+            Some(Real::UMax) => self.u_max = value,
+            None => {}
+        }
     }
 
     fn get_integer(&self, vr: u32) -> Option<i32> {
@@ -179,17 +173,25 @@ impl FmuModel for PassThroughController {
     }
 
     fn initialize(&mut self, _start_time: f64, _log: &Logger) -> Result<(), String> {
-        self.outputs = [[0.0; 3]; 4];
+        self.publish([[0.0; 3]; 4]);
         Ok(())
     }
 
     fn do_step(&mut self, _time: f64, _h: f64, _log: &Logger) -> Result<(), String> {
-        self.outputs = [
-            self.inputs[0],
-            self.inputs[1],
-            self.inputs[2],
-            self.inputs[0],
-        ];
+        let io = &self.io;
+        self.publish([io.theta_m(), io.omega_m(), io.alpha_m(), io.theta_m()]);
         Ok(())
+    }
+}
+
+impl PassThroughController {
+    /// The held outputs u, sigma, theta_d, e.
+    fn publish(&mut self, [u, sigma, theta_d, e]: [[f64; 3]; 4]) {
+        self.io.publish(&controller_vars::Outputs {
+            u,
+            sigma,
+            theta_d,
+            e,
+        });
     }
 }

@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 pub mod vars {
     include!(concat!(env!("OUT_DIR"), "/PismcController_variables.rs"));
 }
-use vars::{Boolean, Integer, Real};
+use vars::{Boolean, Integer, Io, Outputs, Real};
 
 const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::GAMMA_LEN == 3);
 const _: () = assert!(vars::POLES_LEN == 3 && vars::JERKREF_LEN == 3 && vars::E_LEN == 3);
@@ -84,36 +84,39 @@ pub struct PismcController {
     nominal_theta: [f64; 3],
     trajectory: SepticMove,
     ijc_payload: f64,
-    // Inputs: the plant's X, and the optional external reference.
-    theta_m: [f64; 3],
-    omega_m: [f64; 3],
-    alpha_m: [f64; 3],
-    reference_in: [[f64; 3]; 4],
+    /// Inputs: the plant's X (θm, ωm, θ̈m) and the optional external reference; held outputs of
+    /// the last sample: u, σ, θd, e.
+    io: Io,
     // Internal state: the integral term ξ of σ = C Z − ξ.
     xi: [f64; 3],
     design: Option<Design>,
     gamma_effective: [f64; 3],
     gamma_certified: bool,
-    // Held outputs of the last sample.
-    u: [f64; 3],
-    sigma: [f64; 3],
-    theta_d: [f64; 3],
-    e: [f64; 3],
 }
 
 impl PismcController {
     fn reference(&self, design: &Design, time: f64) -> Reference {
         if self.external_reference {
-            let [t, w, a, j] = self.reference_in.map(Vector3::from);
+            let io = &self.io;
             Reference {
-                theta: t,
-                omega: w,
-                alpha: a,
-                jerk: j,
+                theta: io.theta_ref().into(),
+                omega: io.omega_ref().into(),
+                alpha: io.alpha_ref().into(),
+                jerk: io.jerk_ref().into(),
             }
         } else {
             self.trajectory.at_rate(time, design.move_rate)
         }
+    }
+
+    /// A sample's held outputs.
+    fn publish(&mut self, sample: &Sample) {
+        self.io.publish(&Outputs {
+            u: sample.u,
+            sigma: sample.sigma,
+            theta_d: sample.theta_d,
+            e: sample.e,
+        });
     }
 
     fn tuning(&self) -> PismcTuning {
@@ -140,11 +143,12 @@ impl PismcController {
     fn sample(&self, design: &Design, time: f64, h: f64) -> Result<Sample, String> {
         let ng = self.params.actuator.ng;
         let r = self.reference(design, time);
+        let (theta_m, omega_m, alpha_m) = (self.io.theta_m(), self.io.omega_m(), self.io.alpha_m());
         let mut x = State9::zeros();
         for i in 0..3 {
-            x[3 * i] = self.theta_m[i];
-            x[3 * i + 1] = self.omega_m[i];
-            x[3 * i + 2] = self.alpha_m[i];
+            x[3 * i] = theta_m[i];
+            x[3 * i + 1] = omega_m[i];
+            x[3 * i + 2] = alpha_m[i];
         }
         let x_d = desired_state_scaled(&r.theta, &r.omega, &r.alpha, design.inv_ng);
         let jerk_m = r.jerk * design.inv_ng;
@@ -169,15 +173,14 @@ impl PismcController {
         };
         if !(u.iter().chain(xi.iter()).all(|v| v.is_finite())) {
             return Err(format!(
-                "the command is not finite at t = {time} (inputs theta_m = {:?}, omega_m = {:?}, alpha_m = {:?})",
-                self.theta_m, self.omega_m, self.alpha_m
+                "the command is not finite at t = {time} (inputs theta_m = {theta_m:?}, omega_m = {omega_m:?}, alpha_m = {alpha_m:?})"
             ));
         }
         Ok(Sample {
             u: u.into(),
             sigma: sigma.into(),
             theta_d: r.theta.into(),
-            e: core::array::from_fn(|i| ng * self.theta_m[i] - r.theta[i]),
+            e: core::array::from_fn(|i| ng * theta_m[i] - r.theta[i]),
             xi: xi.into(),
         })
     }
@@ -262,37 +265,26 @@ impl FmuModel for PismcController {
             nominal_theta: SepticMove::default().goal,
             trajectory: SepticMove::default(),
             ijc_payload: 5.0,
-            theta_m: [0.0; 3],
-            omega_m: [0.0; 3],
-            alpha_m: [0.0; 3],
-            reference_in: [[0.0; 3]; 4],
+            io: Io::default(),
             xi: [0.0; 3],
             design: None,
             gamma_effective: [0.0; 3],
             gamma_certified: false,
-            u: [0.0; 3],
-            sigma: [0.0; 3],
-            theta_d: [0.0; 3],
-            e: [0.0; 3],
         }
     }
 
-    #[inline]
+    fn io(&self) -> &[f64] {
+        self.io.as_slice()
+    }
+
+    fn io_mut(&mut self) -> &mut [f64] {
+        self.io.as_mut_slice()
+    }
+
     fn get_real(&self, vr: u32) -> Option<f64> {
         let var = Real::from_value_reference(vr)?;
         let cert = || self.design.as_ref().map(|d| &d.certificate);
         Some(match var {
-            Real::ThetaM(i) => self.theta_m[i],
-            Real::OmegaM(i) => self.omega_m[i],
-            Real::AlphaM(i) => self.alpha_m[i],
-            Real::ThetaRef(i) => self.reference_in[0][i],
-            Real::OmegaRef(i) => self.reference_in[1][i],
-            Real::AlphaRef(i) => self.reference_in[2][i],
-            Real::JerkRef(i) => self.reference_in[3][i],
-            Real::U(i) => self.u[i],
-            Real::Sigma(i) => self.sigma[i],
-            Real::ThetaD(i) => self.theta_d[i],
-            Real::E(i) => self.e[i],
             Real::Gamma(i) => self.gamma[i],
             Real::GammaMargin => self.gamma_margin,
             Real::Delta0(i) => self.delta0[i],
@@ -313,19 +305,11 @@ impl FmuModel for PismcController {
         })
     }
 
-    #[inline]
     fn set_real(&mut self, vr: u32, value: f64) {
         let Some(var) = Real::from_value_reference(vr) else {
             return;
         };
         let slot = match var {
-            Real::ThetaM(i) => &mut self.theta_m[i],
-            Real::OmegaM(i) => &mut self.omega_m[i],
-            Real::AlphaM(i) => &mut self.alpha_m[i],
-            Real::ThetaRef(i) => &mut self.reference_in[0][i],
-            Real::OmegaRef(i) => &mut self.reference_in[1][i],
-            Real::AlphaRef(i) => &mut self.reference_in[2][i],
-            Real::JerkRef(i) => &mut self.reference_in[3][i],
             Real::Gamma(i) => &mut self.gamma[i],
             Real::GammaMargin => &mut self.gamma_margin,
             Real::Delta0(i) => &mut self.delta0[i],
@@ -341,15 +325,8 @@ impl FmuModel for PismcController {
             PHYSICAL_PARAMETERS!() => {
                 return set_parameter(&mut self.params, vars::real_name(vr), value)
             }
-            // Outputs and calculated parameters: the layer never lets a caller set them.
-            Real::U(_)
-            | Real::Sigma(_)
-            | Real::ThetaD(_)
-            | Real::E(_)
-            | Real::Alpha
-            | Real::BetaS
-            | Real::GammaMin(_)
-            | Real::GammaEffective(_) => return,
+            // Calculated parameters: the layer never lets a caller set them.
+            Real::Alpha | Real::BetaS | Real::GammaMin(_) | Real::GammaEffective(_) => return,
         };
         *slot = value;
     }
@@ -434,7 +411,8 @@ impl FmuModel for PismcController {
         }
         self.xi = [0.0; 3];
         // The outputs before the first step: the sample at t0, without advancing ξ.
-        self.sample(&design, start_time, 0.0)?;
+        let first = self.sample(&design, start_time, 0.0)?;
+        self.publish(&first);
         self.design = Some(design);
         Ok(())
     }
@@ -445,23 +423,18 @@ impl FmuModel for PismcController {
             .design
             .as_ref()
             .ok_or("no design (exitInitializationMode did not run)")?;
-        let Sample {
-            u,
-            sigma,
-            theta_d,
-            e,
-            xi,
-        } = self.sample(design, time, h)?;
-        (self.u, self.sigma, self.theta_d, self.e, self.xi) = (u, sigma, theta_d, e, xi);
+        let sample = self.sample(design, time, h)?;
+        self.publish(&sample);
+        self.xi = sample.xi;
         Ok(())
     }
 
     fn validate(&self) -> Result<(), String> {
+        // The inputs were range-checked by the layer; the held outputs must be finite too.
         let finite = self
             .xi
             .iter()
-            .chain(&self.u)
-            .chain(&self.sigma)
+            .chain(self.io.as_slice())
             .chain(&self.gamma_effective)
             .all(|v| v.is_finite());
         if !finite {

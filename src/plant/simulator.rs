@@ -113,11 +113,15 @@ impl Plant {
     ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
         let dynamics = Dynamics::new(&self.params);
         let (next, report) = self.advance(&dynamics, h, max_step, alpha_m)?;
+        // Committed before the outputs are computed from `next` and taken back if they fail: the
+        // stores then drain while the arm is evaluated, and a caller reading the new state at
+        // once (an FMU publishing its outputs) does not wait on them.
+        let before = core::mem::replace(&mut self.state, next);
         let (alpha_m, tau) = dynamics.motor_acceleration_and_link_torque(&next);
         if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
+            self.state = before;
             return Err(PlantError::NonFinite);
         }
-        self.state = next;
         Ok((report, alpha_m, tau))
     }
 
