@@ -15,10 +15,14 @@ pub fn solve_waist_decoupled(a: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64>
     debug_assert!(a[(0, 1)] == 0.0 && a[(0, 2)] == 0.0 && a[(1, 0)] == 0.0 && a[(2, 0)] == 0.0);
     let (a22, a23, a32, a33) = (a[(1, 1)], a[(1, 2)], a[(2, 1)], a[(2, 2)]);
     let det = a22 * a33 - a23 * a32;
+    // Two reciprocals (one packed division) and products instead of three quotients: the
+    // divider is the slowest unit on this chain and a third division queues behind the others.
+    // Each entry is then within about one ulp of the quotient.
+    let (inv_a11, inv_det) = (1.0 / a[(0, 0)], 1.0 / det);
     Vector3::new(
-        b[0] / a[(0, 0)],
-        (a33 * b[1] - a23 * b[2]) / det,
-        (a22 * b[2] - a32 * b[1]) / det,
+        b[0] * inv_a11,
+        (a33 * b[1] - a23 * b[2]) * inv_det,
+        (a22 * b[2] - a32 * b[1]) * inv_det,
     )
 }
 
