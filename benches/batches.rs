@@ -48,7 +48,7 @@ fn main() {
         if k % RUN == 0 {
             p = copy(&start);
         }
-        p.do_step(black_box(time(k)), h).unwrap();
+        p.do_step(black_box(time(k)), black_box(h)).unwrap();
     });
     let outputs = vrs::<Plant>(&["theta_m", "omega_m", "alpha_m", "theta", "p_L"]);
     let mut y = [0.0; 15];
@@ -72,7 +72,7 @@ fn main() {
         if k % RUN == 0 {
             c = copy(&start);
         }
-        c.do_step(black_box(time(k)), h).unwrap();
+        c.do_step(black_box(time(k)), black_box(h)).unwrap();
     });
     let outputs = vrs::<Controller>(&["u", "sigma", "theta_d", "e"]);
     let mut y = [0.0; 12];
