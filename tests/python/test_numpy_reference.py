@@ -2,10 +2,11 @@
 MODEL.md's numbers and against the FMU closed loop (issue 5).
 
 Tolerance. Both compute the same equations in IEEE doubles in a different order, so they differ by
-rounding: measured ≤ 7e-16 of each joint's |θ| range and ≤ 1.5e-14 V on u over 0.5 s. The loop is
+rounding: measured ≤ 5e-15 of each joint's |θ| range and ≤ 1.5e-14 V on u over 0.5 s (the FMU's
+inertia solve multiplies by reciprocals, the numpy one solves directly). The loop is
 robust by design, so a real modelling difference shows up small: a 1e-6 relative change of β_e, Kt
 or m3 in the plant moves θ by 3.7e-10 … 1.2e-9 (relative, the most sensitive joint) and u by
-6e-9 … 8e-8 V. The bounds, 1e-12 relative on θ and 1e-11 V on u, sit ≥ 1000× above the rounding
+6e-9 … 8e-8 V. The bounds, 1e-12 relative on θ and 1e-11 V on u, sit ≥ 200× above the rounding
 and ≥ 300× below a 1e-6 parameter error. (A 1e-6 relative bound on θ would miss parameter errors of
 a few percent.)
 """
