@@ -15,7 +15,8 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// The variable of a (type, value reference): the generated `lookup` of `<Model>_variables.rs`.
     fn lookup(value_type: ValueType, vr: u32) -> Option<&'static Variable>;
 
-    /// A fresh model; the layer then writes every XML start value through the setters.
+    /// A fresh model; the layer then writes every XML start value (into the `Io` block or through
+    /// the setters).
     fn new() -> Self;
 
     /// The slot in [`FmuModel::io`] of a Real input or output: the generated `io_slot`.
