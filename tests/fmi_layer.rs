@@ -10,7 +10,11 @@ use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
 type P = HydraulicManipulator;
 
 fn vr(name: &str) -> u32 {
-    P::VARIABLES
+    vr_of::<P>(name)
+}
+
+fn vr_of<M: FmuModel>(name: &str) -> u32 {
+    M::VARIABLES
         .iter()
         .find(|v| v.name == name)
         .unwrap_or_else(|| panic!("no variable {name}"))
@@ -300,13 +304,7 @@ fn instances_on_threads_match_sequential_runs() {
 #[test]
 fn controller_instances_on_threads_match_sequential_runs() {
     type C = PismcController;
-    let cvr = |name: &str| {
-        C::VARIABLES
-            .iter()
-            .find(|v| v.name == name)
-            .unwrap_or_else(|| panic!("no variable {name}"))
-            .value_reference
-    };
+    let cvr = vr_of::<C>;
     let inputs: Vec<u32> = ["theta_m[1]", "theta_m[2]", "theta_m[3]", "omega_m[1]"]
         .iter()
         .map(|n| cvr(n))
@@ -427,13 +425,7 @@ fn every_getter_knows_exactly_the_references_its_model_description_has() {
 #[test]
 fn the_controller_outputs_after_initialization_are_its_sample_at_the_start() {
     type C = PismcController;
-    let cvr = |name: &str| {
-        C::VARIABLES
-            .iter()
-            .find(|v| v.name == name)
-            .unwrap()
-            .value_reference
-    };
+    let cvr = vr_of::<C>;
     let names = |bases: &[&str]| -> Vec<u32> {
         bases
             .iter()
