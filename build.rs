@@ -1,10 +1,11 @@
 //! Reads every `modelDescription/*.xml` (the single source of truth for variables) and generates,
 //! per FMU, `OUT_DIR/<modelIdentifier>_variables.rs`: the GUID, the variable metadata table the
 //! FMI layer checks every call against, one enum per value type whose variants the model code
-//! must match exhaustively, and `Io`, the flat block of Real inputs and outputs that fmi2GetReal and
-//! fmi2SetReal move by slot (outputs written only as a whole `Outputs` struct). A variable added to
-//! the XML without code, or code naming a variable the XML lacks, therefore fails the build. The GUID is a hash of the XML's content; a stale one fails
-//! the build too, with the value to write.
+//! must match exhaustively, and `Io`, the flat block of Real inputs and outputs that fmi2GetReal
+//! and fmi2SetReal move by slot (outputs written only as a whole `Outputs` struct). A variable
+//! added to the XML without code, or code naming a variable the XML lacks, therefore fails the
+//! build. The GUID is a hash of the XML's content; a stale one fails the build too, with the
+//! value to write.
 
 use serde::Deserialize;
 use sha2::{Digest, Sha256};

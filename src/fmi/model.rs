@@ -69,11 +69,12 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     }
 }
 
-/// The generated metadata items of an [`FmuModel`] impl, from a build.rs-generated `vars` module:
-/// `impl FmuModel for M { generated_metadata!(vars); ... }`.
+/// The generated metadata items of an [`FmuModel`] impl, from a build.rs-generated `vars` module,
+/// and the `Io` accessors on the model's field holding its `vars::Io` block:
+/// `impl FmuModel for M { generated_metadata!(vars, io); ... }`.
 #[macro_export]
 macro_rules! generated_metadata {
-    ($vars:ident) => {
+    ($vars:ident, $io:ident) => {
         const MODEL_IDENTIFIER: &'static str = $vars::MODEL_IDENTIFIER;
         const GUID: &'static str = $vars::GUID;
         const VARIABLES: &'static [$crate::fmi::variables::Variable] = $vars::VARIABLES;
@@ -88,6 +89,16 @@ macro_rules! generated_metadata {
         #[inline]
         fn io_slot(vr: u32) -> Option<usize> {
             $vars::io_slot(vr)
+        }
+
+        #[inline]
+        fn io(&self) -> &[f64] {
+            self.$io.as_slice()
+        }
+
+        #[inline]
+        fn io_mut(&mut self) -> &mut [f64] {
+            self.$io.as_mut_slice()
         }
     };
 }

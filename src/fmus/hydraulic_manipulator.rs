@@ -101,7 +101,7 @@ impl HydraulicManipulator {
 }
 
 impl FmuModel for HydraulicManipulator {
-    crate::generated_metadata!(vars);
+    crate::generated_metadata!(vars, io);
 
     fn new() -> Self {
         HydraulicManipulator {
@@ -112,14 +112,6 @@ impl FmuModel for HydraulicManipulator {
             limit_excursion: [false; 3],
             pressure_saturated: [false; 3],
         }
-    }
-
-    fn io(&self) -> &[f64] {
-        self.io.as_slice()
-    }
-
-    fn io_mut(&mut self) -> &mut [f64] {
-        self.io.as_mut_slice()
     }
 
     fn get_real(&self, vr: u32) -> Option<f64> {

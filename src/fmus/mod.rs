@@ -39,8 +39,9 @@ macro_rules! PHYSICAL_PARAMETERS {
 
 use crate::plant::PlantParams;
 
-/// A §5 parameter's value by name. Off the per-step path (a name match), so kept out of line to
-/// let both FMUs' input setters and output getters inline.
+/// A §5 parameter's value by name. Off the per-step path (a name match; parameters are set and
+/// read around initialization, the per-step inputs and outputs go through the `Io` block), so
+/// kept out of line and out of the callers' code.
 #[cold]
 #[inline(never)]
 fn parameter(params: &PlantParams, name: &str) -> f64 {

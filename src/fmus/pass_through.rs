@@ -38,21 +38,13 @@ pub struct PassThroughPlant {
 }
 
 impl FmuModel for PassThroughPlant {
-    crate::generated_metadata!(plant_vars);
+    crate::generated_metadata!(plant_vars, io);
 
     fn new() -> Self {
         PassThroughPlant {
             payload: 0.0,
             io: plant_vars::Io::default(),
         }
-    }
-
-    fn io(&self) -> &[f64] {
-        self.io.as_slice()
-    }
-
-    fn io_mut(&mut self) -> &mut [f64] {
-        self.io.as_mut_slice()
     }
 
     fn get_real(&self, vr: u32) -> Option<f64> {
@@ -111,7 +103,7 @@ pub struct PassThroughController {
 }
 
 impl FmuModel for PassThroughController {
-    crate::generated_metadata!(controller_vars);
+    crate::generated_metadata!(controller_vars, io);
 
     fn new() -> Self {
         PassThroughController {
@@ -119,14 +111,6 @@ impl FmuModel for PassThroughController {
             u_max: 10.0,
             io: controller_vars::Io::default(),
         }
-    }
-
-    fn io(&self) -> &[f64] {
-        self.io.as_slice()
-    }
-
-    fn io_mut(&mut self) -> &mut [f64] {
-        self.io.as_mut_slice()
     }
 
     fn get_real(&self, vr: u32) -> Option<f64> {

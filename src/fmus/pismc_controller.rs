@@ -245,7 +245,7 @@ impl PismcController {
 }
 
 impl FmuModel for PismcController {
-    crate::generated_metadata!(vars);
+    crate::generated_metadata!(vars, io);
 
     fn new() -> Self {
         PismcController {
@@ -271,14 +271,6 @@ impl FmuModel for PismcController {
             gamma_effective: [0.0; 3],
             gamma_certified: false,
         }
-    }
-
-    fn io(&self) -> &[f64] {
-        self.io.as_slice()
-    }
-
-    fn io_mut(&mut self) -> &mut [f64] {
-        self.io.as_mut_slice()
     }
 
     fn get_real(&self, vr: u32) -> Option<f64> {
