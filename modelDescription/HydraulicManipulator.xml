@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HydraulicManipulator"
-  guid="{0d190ae2-5a1f-6481-96e7-812cecc54dd7}"
+  guid="{eb5c0f8e-e3d3-3bd5-09ad-2f03d4daff4d}"
   description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u)."
   author="hydro-pismc"
   version="0.1.0"
@@ -89,6 +89,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: always reported"/>
     <Category name="logStatusWarning" description="Warnings: pressure clamp, limit excursions"/>
+    <Category name="logStatusDiscard" description="Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"/>
     <Category name="logEvents" description="Physical events: limit excursions entered and left, pressure saturation"/>
     <Category name="logCalls" description="Every FMI call with its arguments"/>
   </LogCategories>

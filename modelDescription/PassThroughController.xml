@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PassThroughController" guid="{791c644c-935b-58e8-3a24-dbec106b0685}" description="Benchmark floor: a trivial pass-through with the PismcController's inputs, outputs and the law and u_max parameters (same names, value references and types). doStep copies the inputs theta_m[i], omega_m[i], alpha_m[i] into u[i], sigma[i], theta_d[i] and theta_m[i] into e[i]. It does no control: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" generationTool="hydro-pismc build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PassThroughController" guid="{c433230a-1121-f73c-52b2-19bb0e18be1e}" description="Benchmark floor: a trivial pass-through with the PismcController's inputs, outputs and the law and u_max parameters (same names, value references and types). doStep copies the inputs theta_m[i], omega_m[i], alpha_m[i] into u[i], sigma[i], theta_d[i] and theta_m[i] into e[i]. It does no control: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" generationTool="hydro-pismc build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PassThroughController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -32,6 +32,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: always reported"/>
     <Category name="logStatusWarning" description="Warnings (the pass-through issues none)"/>
+    <Category name="logStatusDiscard" description="Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"/>
     <Category name="logEvents" description="Events (the pass-through issues none)"/>
     <Category name="logCalls" description="Every FMI call"/>
   </LogCategories>

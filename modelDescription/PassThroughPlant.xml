@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PassThroughPlant" guid="{07d044da-cbcf-983a-1e48-9f57ed72edb1}" description="Benchmark floor: a trivial pass-through with the HydraulicManipulator's inputs, outputs and payload parameter (same names, value references and types). doStep copies the held inputs u[i] into every Real output of joint i; the Boolean outputs stay false. It does no physics: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" generationTool="hydro-pismc build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PassThroughPlant" guid="{93e86e77-9ca0-bcb4-3f99-e190248c46d6}" description="Benchmark floor: a trivial pass-through with the HydraulicManipulator's inputs, outputs and payload parameter (same names, value references and types). doStep copies the held inputs u[i] into every Real output of joint i; the Boolean outputs stay false. It does no physics: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" generationTool="hydro-pismc build.rs" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PassThroughPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -30,6 +30,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: always reported"/>
     <Category name="logStatusWarning" description="Warnings (the pass-through issues none)"/>
+    <Category name="logStatusDiscard" description="Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"/>
     <Category name="logEvents" description="Events (the pass-through issues none)"/>
     <Category name="logCalls" description="Every FMI call with its arguments"/>
   </LogCategories>

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PismcController"
-  guid="{dca5fb19-8234-586d-0357-37432a91e84b}"
+  guid="{16933714-62f6-9feb-d3e8-0ebb04715396}"
   description="Proportional-Integral Sliding Mode Control of the hydraulic 3-DOF arm with the chattering-free continuous switching function, and the Independent Joint Control baseline. Sampled-data: each doStep(t_k, h) samples the inputs at t_k, computes u_k and holds it over [t_k, t_k+h]; outputs do not depend directly on inputs. Couple controller first, then plant (Gauss-Seidel): set the controller's inputs from the plant's outputs at t_k, step the controller, pass u to the plant, step the plant. A Jacobi master adds one sample of delay."
   author="hydro-pismc"
   version="0.1.0"
@@ -107,6 +107,7 @@
   <LogCategories>
     <Category name="logStatusError" description="Errors: always reported"/>
     <Category name="logStatusWarning" description="Warnings: gamma below the certificate's bounds, command at the valve limit"/>
+    <Category name="logStatusDiscard" description="Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"/>
     <Category name="logEvents" description="Design results at initialization"/>
     <Category name="logCalls" description="Every FMI call"/>
   </LogCategories>

@@ -81,7 +81,7 @@ trait Init {
 }
 impl<M: hydro_pismc::fmi::FmuModel> Init for Instance<M> {
     fn init(&mut self) {
-        self.setup_experiment(0.0, None).unwrap();
+        self.setup_experiment(None, 0.0, None).unwrap();
         self.enter_initialization_mode().unwrap();
         self.exit_initialization_mode().unwrap();
     }

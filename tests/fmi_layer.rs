@@ -23,7 +23,7 @@ fn vr_of<M: FmuModel>(name: &str) -> u32 {
 
 fn initialized() -> Instance<P> {
     let mut i = Instance::<P>::new(Logger::silent());
-    i.setup_experiment(0.0, None).unwrap();
+    i.setup_experiment(None, 0.0, None).unwrap();
     i.enter_initialization_mode().unwrap();
     i.exit_initialization_mode().unwrap();
     i
@@ -55,7 +55,7 @@ fn calls_out_of_sequence_are_refused() {
     assert!(i.terminate().is_err());
     i.enter_initialization_mode().unwrap();
     // Initialization mode: setupExperiment and a second enter are refused; doStep too.
-    assert!(i.setup_experiment(0.0, None).is_err());
+    assert!(i.setup_experiment(None, 0.0, None).is_err());
     assert!(i.enter_initialization_mode().is_err());
     assert!(i.do_step(0.0, 1e-4).is_err());
     i.exit_initialization_mode().unwrap();
@@ -123,7 +123,10 @@ fn out_of_range_parameters_are_refused_by_name() {
         ("integrator.max_step", 0.0),
     ] {
         let err = i.set_reals(&[vr(name)], &[bad]).unwrap_err();
-        assert!(err.contains(name), "message should name {name}: {err}");
+        assert!(
+            err.message.contains(name),
+            "message should name {name}: {err}"
+        );
     }
     let mut out = [0.0];
     i.enter_initialization_mode().unwrap();
@@ -148,7 +151,7 @@ fn initializing_an_unholdable_pose() -> Instance<P> {
 fn a_pose_the_actuators_cannot_hold_is_refused_at_initialization() {
     let mut i = initializing_an_unholdable_pose();
     let err = i.exit_initialization_mode().unwrap_err();
-    assert!(err.contains("theta0"), "{err}");
+    assert!(err.message.contains("theta0"), "{err}");
     assert_eq!(i.state(), FmiState::InitializationMode);
 }
 
@@ -160,16 +163,19 @@ fn an_unknown_reference_is_named_even_when_the_initial_values_cannot_be_computed
     let err = i
         .get_reals(&[vr("theta[1]"), vr("p_L[1]")], &mut out)
         .unwrap_err();
-    assert!(err.contains("cannot be computed"), "{err}");
+    assert!(err.message.contains("cannot be computed"), "{err}");
     // ... and an unknown one is named instead.
     let err = i.get_reals(&[vr("theta[1]"), 9_999], &mut out).unwrap_err();
-    assert!(err.contains("unknown value reference 9999"), "{err}");
+    assert!(
+        err.message.contains("unknown value reference 9999"),
+        "{err}"
+    );
 }
 
 #[test]
 fn stop_time_is_enforced() {
     let mut i = Instance::<P>::new(Logger::silent());
-    i.setup_experiment(0.0, Some(2e-4)).unwrap();
+    i.setup_experiment(None, 0.0, Some(2e-4)).unwrap();
     i.enter_initialization_mode().unwrap();
     i.exit_initialization_mode().unwrap();
     i.do_step(0.0, 1e-4).unwrap();
@@ -219,14 +225,14 @@ fn every_corruption_of_a_state_is_rejected() {
     let mut old = blob.clone();
     old[8..12].copy_from_slice(&(FORMAT_VERSION - 1).to_le_bytes());
     let err = i.deserialize(&old).unwrap_err();
-    assert!(err.contains("version"), "{err}");
+    assert!(err.message.contains("version"), "{err}");
     // The other FMU's state.
     let mut c = Instance::<PismcController>::new(Logger::silent());
     c.enter_initialization_mode().unwrap();
     c.exit_initialization_mode().unwrap();
     let foreign = c.snapshot("test").unwrap().encode().unwrap();
     let err = i.deserialize(&foreign).unwrap_err();
-    assert!(err.contains("another model"), "{err}");
+    assert!(err.message.contains("another model"), "{err}");
 }
 
 #[test]
@@ -241,7 +247,7 @@ fn a_well_formed_state_with_bad_values_is_rejected() {
     s.model = model;
     let blob = s.encode().unwrap();
     let err = bad.deserialize(&blob).unwrap_err();
-    assert!(err.contains("payload"), "{err}");
+    assert!(err.message.contains("payload"), "{err}");
 }
 
 #[test]
@@ -342,9 +348,9 @@ fn an_initialization_whose_outputs_are_not_finite_is_refused() {
     i.enter_initialization_mode().unwrap();
     let mut out = [0.0];
     let err = i.get_reals(&[vr("tau[1]")], &mut out).unwrap_err();
-    assert!(err.contains("cannot be computed"), "{err}");
+    assert!(err.message.contains("cannot be computed"), "{err}");
     let err = i.exit_initialization_mode().unwrap_err();
-    assert!(err.contains("at the start"), "{err}");
+    assert!(err.message.contains("at the start"), "{err}");
     assert_eq!(i.state(), FmiState::InitializationMode);
     i.set_reals(&[vr("theta0[1]")], &[0.5]).unwrap();
     i.exit_initialization_mode().unwrap();

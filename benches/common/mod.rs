@@ -28,7 +28,7 @@ pub fn initialized<M: FmuModel>(start: &[(&str, f64)]) -> Instance<M> {
     for (n, v) in start {
         i.set_reals(&[vr::<M>(n)], &[*v]).unwrap();
     }
-    i.setup_experiment(0.0, None).unwrap();
+    i.setup_experiment(None, 0.0, None).unwrap();
     i.enter_initialization_mode().unwrap();
     i.exit_initialization_mode().unwrap();
     i

@@ -6,7 +6,7 @@
 //! crosses the ABI: a panic is logged, the instance enters the error state, and fmi2Error returns.
 
 use super::fmu_state::Snapshot;
-use super::instance::{Failure, Instance, Status};
+use super::instance::{Failure, Instance, Kind, Status};
 use super::logging::Logger;
 use super::model::FmuModel;
 use fmi_sys::fmi2::*;
@@ -52,10 +52,16 @@ fn status(result: Result<Status, Failure>, log: &Logger) -> fmi2Status {
     match result {
         Ok(Status::Ok) => fmi2Status_fmi2OK,
         Ok(Status::Warning) => fmi2Status_fmi2Warning,
-        Err(message) => {
-            log.error(&message);
-            fmi2Status_fmi2Error
-        }
+        Err(failure) => match failure.kind {
+            Kind::Error => {
+                log.error(&failure.message);
+                fmi2Status_fmi2Error
+            }
+            Kind::Discard => {
+                log.discard(&failure.message);
+                fmi2Status_fmi2Discard
+            }
+        },
     }
 }
 
@@ -111,10 +117,10 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], F
         return Ok(&[]);
     }
     if ptr.is_null() {
-        return Err(format!("{what} is NULL but its count is {n}"));
+        return Err(format!("{what} is NULL but its count is {n}").into());
     }
     if n > MAX_COUNT {
-        return Err(format!("{what}: count {n} is implausibly large"));
+        return Err(format!("{what}: count {n} is implausibly large").into());
     }
     Ok(std::slice::from_raw_parts(ptr, n))
 }
@@ -126,10 +132,10 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut 
         return Ok(&mut []);
     }
     if ptr.is_null() {
-        return Err(format!("{what} is NULL but its count is {n}"));
+        return Err(format!("{what} is NULL but its count is {n}").into());
     }
     if n > MAX_COUNT {
-        return Err(format!("{what}: count {n} is implausibly large"));
+        return Err(format!("{what}: count {n} is implausibly large").into());
     }
     Ok(std::slice::from_raw_parts_mut(ptr, n))
 }
@@ -336,7 +342,8 @@ pub unsafe fn strings<M: FmuModel>(
             Some(vr) => Err(format!(
                 "{function}: unknown value reference {vr} ({} has no String variables)",
                 M::MODEL_IDENTIFIER
-            )),
+            )
+            .into()),
         }
     })
 }
@@ -376,12 +383,13 @@ unsafe fn owned_state<'a, M: FmuModel>(
     function: &str,
 ) -> Result<&'a mut Snapshot<M>, Failure> {
     if state.is_null() {
-        return Err(format!("{function}: FMUstate is NULL"));
+        return Err(format!("{function}: FMUstate is NULL").into());
     }
     if !inst.fmu_states.contains(&(state as usize)) {
         return Err(format!(
             "{function}: FMUstate {state:p} was not created by this instance (or was freed)"
-        ));
+        )
+        .into());
     }
     Ok(&mut *(state as *mut Snapshot<M>))
 }
@@ -455,7 +463,8 @@ pub unsafe fn serialize<M: FmuModel>(
             return Err(format!(
                 "fmi2SerializeFMUstate: size {size} is smaller than the state's {} bytes",
                 encoded.len()
-            ));
+            )
+            .into());
         }
         let out = slice_mut(
             bytes as *mut u8,
@@ -502,7 +511,25 @@ pub unsafe fn unsupported<M: FmuModel>(
 ) -> fmi2Status {
     with_instance::<M>(c, function, |inst| {
         inst.require(call, function)?;
-        Err(format!("{function}: not supported ({why})"))
+        Err(format!("{function}: not supported ({why})").into())
+    })
+}
+
+/// A status kind this FMU cannot answer: fmi2Discard (§2.1.3), after the call-order check.
+///
+/// # Safety
+/// `c` NULL or a live instance of `M`.
+pub unsafe fn status_unknown<M: FmuModel>(
+    c: fmi2Component,
+    function: &'static str,
+    call: super::state_machine::Call,
+    why: &'static str,
+) -> fmi2Status {
+    with_instance::<M>(c, function, |inst| {
+        inst.require(call, function)?;
+        Err(Failure::discard(format!(
+            "{function}: this status kind cannot be answered ({why})"
+        )))
     })
 }
 
@@ -572,15 +599,19 @@ macro_rules! export_fmu {
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetupExperiment(
                 c: fmi2Component,
-                _tol_defined: fmi2Boolean,
-                _tol: fmi2Real,
+                tol_defined: fmi2Boolean,
+                tol: fmi2Real,
                 start: fmi2Real,
                 stop_defined: fmi2Boolean,
                 stop: fmi2Real,
             ) -> fmi2Status {
                 abi::with_instance::<M>(c, "fmi2SetupExperiment", |i| {
-                    i.setup_experiment(start, (stop_defined != 0).then_some(stop))
-                        .map(|()| abi::OK)
+                    i.setup_experiment(
+                        (tol_defined != 0).then_some(tol),
+                        start,
+                        (stop_defined != 0).then_some(stop),
+                    )
+                    .map(|()| abi::OK)
                 })
             }
             #[no_mangle]
@@ -825,7 +856,7 @@ macro_rules! export_fmu {
                 _k: fmi2StatusKind,
                 _v: *mut fmi2Status,
             ) -> fmi2Status {
-                abi::unsupported::<M>(
+                abi::status_unknown::<M>(
                     c,
                     "fmi2GetStatus",
                     Call::GetStatus,
@@ -842,9 +873,9 @@ macro_rules! export_fmu {
                     if k == fmi2StatusKind_fmi2LastSuccessfulTime {
                         i.last_successful_time()
                     } else {
-                        Err(format!(
+                        Err($crate::fmi::Failure::discard(format!(
                             "fmi2GetRealStatus: status kind {k} has no Real value"
-                        ))
+                        )))
                     }
                 })
             }
@@ -854,7 +885,7 @@ macro_rules! export_fmu {
                 _k: fmi2StatusKind,
                 _v: *mut fmi2Integer,
             ) -> fmi2Status {
-                abi::unsupported::<M>(
+                abi::status_unknown::<M>(
                     c,
                     "fmi2GetIntegerStatus",
                     Call::GetStatus,
@@ -871,9 +902,9 @@ macro_rules! export_fmu {
                     if k == fmi2StatusKind_fmi2Terminated {
                         i.terminated_status().map(fmi2Boolean::from)
                     } else {
-                        Err(format!(
+                        Err($crate::fmi::Failure::discard(format!(
                             "fmi2GetBooleanStatus: status kind {k} has no Boolean value"
-                        ))
+                        )))
                     }
                 })
             }
@@ -883,7 +914,7 @@ macro_rules! export_fmu {
                 _k: fmi2StatusKind,
                 _v: *mut fmi2String,
             ) -> fmi2Status {
-                abi::unsupported::<M>(
+                abi::status_unknown::<M>(
                     c,
                     "fmi2GetStringStatus",
                     Call::GetStatus,

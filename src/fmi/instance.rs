@@ -15,8 +15,7 @@ pub enum Status {
     Warning,
 }
 
-/// A refused or failed call: its message is logged as an error and the call returns fmi2Error.
-pub type Failure = String;
+pub use super::error::{Failure, Kind};
 
 /// A communication point must match the instance's time to this relative tolerance.
 pub const TIME_TOLERANCE: f64 = 1e-9;
@@ -37,25 +36,25 @@ pub struct Instance<M: FmuModel> {
 #[cold]
 #[inline(never)]
 fn unknown_reference<M: FmuModel>(function: &str, value_type: ValueType, vr: u32) -> Failure {
-    format!(
+    Failure::error(format!(
         "{function}: unknown value reference {vr} (no {value_type:?} variable of {} has it)",
         M::MODEL_IDENTIFIER
-    )
+    ))
 }
 
 #[cold]
 #[inline(never)]
 fn not_settable(function: &str, var: &Variable, state: FmiState) -> Failure {
-    format!(
+    Failure::error(format!(
         "{function}: {} ({:?}, {:?}) cannot be set in state {state:?}",
         var.name, var.causality, var.variability
-    )
+    ))
 }
 
 #[cold]
 #[inline(never)]
 fn refused(function: &str, reason: String) -> Failure {
-    format!("{function}: {reason}; the value is unchanged")
+    Failure::error(format!("{function}: {reason}; the value is unchanged"))
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -94,10 +93,10 @@ impl<M: FmuModel> Instance<M> {
         if allowed(call, self.state) {
             Ok(())
         } else {
-            Err(format!(
+            Err(Failure::error(format!(
                 "{function}: illegal call sequence: not allowed in state {:?}",
                 self.state
-            ))
+            )))
         }
     }
 
@@ -121,22 +120,35 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn setup_experiment(
         &mut self,
+        tolerance: Option<f64>,
         start_time: f64,
         stop_time: Option<f64>,
     ) -> Result<(), Failure> {
         self.require(Call::SetupExperiment, "fmi2SetupExperiment")?;
         if !start_time.is_finite() {
-            return Err(format!(
-                "fmi2SetupExperiment: startTime = {start_time} is not finite"
-            ));
+            return Err(
+                format!("fmi2SetupExperiment: startTime = {start_time} is not finite").into(),
+            );
         }
         if let Some(stop) = stop_time {
             if stop.is_nan() || stop < start_time {
                 return Err(format!(
                     "fmi2SetupExperiment: stopTime = {stop} is before startTime = {start_time}"
-                ));
+                )
+                .into());
             }
         }
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return Err(format!(
+                    "fmi2SetupExperiment: tolerance = {tol} must be positive and finite"
+                )
+                .into());
+            }
+        }
+        self.model
+            .set_tolerance(tolerance)
+            .map_err(|e| format!("fmi2SetupExperiment: {e}"))?;
         self.start_time = start_time;
         self.time = start_time;
         self.stop_time = stop_time;
@@ -340,32 +352,45 @@ impl<M: FmuModel> Instance<M> {
             return Err(format!(
                 "fmi2DoStep: currentCommunicationPoint = {current_point} is not the instance's time {}",
                 self.time
-            ));
+            )
+            .into());
         }
         if !h.is_finite() || h <= 0.0 {
             return Err(format!(
                 "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
-            ));
+            )
+            .into());
         }
         if let Some(stop) = self.stop_time {
             if current_point + h > stop + tolerance {
                 return Err(format!(
                     "fmi2DoStep: the step to {} passes the stop time {stop}",
                     current_point + h
-                ));
+                )
+                .into());
             }
         }
-        self.model
-            .check_step(h)
-            .map_err(|e| format!("fmi2DoStep: {e}"))?;
-        if let Err(e) = self.model.do_step(current_point, h, &self.log) {
-            // The model is unchanged, but the run cannot go on: only inspection, reset, restoring
-            // an FMU state or freeing the instance remain allowed.
-            self.state = FmiState::Error;
-            return Err(format!("fmi2DoStep at t = {current_point}: {e}"));
+        if let Err(failure) = self.model.check_step(h) {
+            return Err(self.step_failed(failure.context("fmi2DoStep")));
+        }
+        if let Err(failure) = self.model.do_step(current_point, h, &self.log) {
+            return Err(self
+                .step_failed(failure.context(format_args!("fmi2DoStep at t = {current_point}"))));
         }
         self.time = current_point + h;
         Ok(Status::Ok)
+    }
+
+    /// The state a declined or failed step leaves: a discard (the model declined, unchanged)
+    /// stepFailed, from which the master may restore an FMU state or terminate; an error (the
+    /// run cannot go on) the error state, where only inspection, reset, restoring an FMU state
+    /// or freeing remain allowed.
+    fn step_failed(&mut self, failure: Failure) -> Failure {
+        self.state = match failure.kind {
+            Kind::Discard => FmiState::StepFailed,
+            Kind::Error => FmiState::Error,
+        };
+        failure
     }
 
     pub fn snapshot(&self, function: &str) -> Result<Snapshot<M>, Failure> {
@@ -392,9 +417,13 @@ impl<M: FmuModel> Instance<M> {
     /// Decodes a serialized state and checks every variable of it against the XML's rules.
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot<M>, Failure> {
         self.require(Call::FmuState, "fmi2DeSerializeFMUstate")?;
-        let snapshot =
+        let mut snapshot =
             Snapshot::<M>::decode(bytes).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
         validate_snapshot(&snapshot).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
+        snapshot
+            .model
+            .rederive()
+            .map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
         Ok(snapshot)
     }
 

@@ -3,8 +3,8 @@
 //! `%` in a message is never read as a directive, and interior NULs are replaced.
 
 use fmi_sys::fmi2::{
-    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Error,
-    fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
+    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
+    fmi2Status_fmi2Error, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
 };
 use std::ffi::CString;
 
@@ -13,14 +13,16 @@ use std::ffi::CString;
 pub enum Category {
     Error,
     Warning,
+    Discard,
     Events,
     Calls,
 }
 
 impl Category {
-    pub const ALL: [Category; 4] = [
+    pub const ALL: [Category; 5] = [
         Category::Error,
         Category::Warning,
+        Category::Discard,
         Category::Events,
         Category::Calls,
     ];
@@ -29,6 +31,7 @@ impl Category {
         match self {
             Category::Error => "logStatusError",
             Category::Warning => "logStatusWarning",
+            Category::Discard => "logStatusDiscard",
             Category::Events => "logEvents",
             Category::Calls => "logCalls",
         }
@@ -120,10 +123,16 @@ impl Logger {
         self.emit(fmi2Status_fmi2Error, Category::Error, text);
     }
 
+    /// A request the model declined (fmi2Discard), under logStatusDiscard.
+    pub fn discard(&self, text: &str) {
+        self.emit(fmi2Status_fmi2Discard, Category::Discard, text);
+    }
+
     pub fn log(&self, message: &Message) {
         let status = match message.category {
             Category::Error => fmi2Status_fmi2Error,
             Category::Warning => fmi2Status_fmi2Warning,
+            Category::Discard => fmi2Status_fmi2Discard,
             Category::Events | Category::Calls => fmi2Status_fmi2OK,
         };
         self.emit(status, message.category, &message.text);

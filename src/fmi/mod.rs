@@ -7,8 +7,10 @@
 //! - [`fmu_state`]: the versioned, pointer-free serialized FMU state.
 //! - [`logging`]: categories and the host's logger callback.
 //! - [`model`]: the trait an FMU's model implements.
+//! - [`error`]: refusals and failures with the FMI status each returns.
 
 pub mod abi;
+pub mod error;
 pub mod fmu_state;
 pub mod instance;
 pub mod logging;
@@ -16,6 +18,7 @@ pub mod model;
 pub mod state_machine;
 pub mod variables;
 
+pub use error::{Failure, Kind};
 pub use instance::Instance;
 pub use logging::{Logger, Message};
 pub use model::FmuModel;

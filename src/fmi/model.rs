@@ -2,6 +2,7 @@
 //! every FMI check (call order, value references, types, ranges, NaN) before calling these, so an
 //! implementation only moves values and does physics or control.
 
+use super::error::Failure;
 use super::logging::Logger;
 use super::variables::{ValueType, Variable};
 use serde::{de::DeserializeOwned, Serialize};
@@ -53,18 +54,33 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// initialization mode so the caller can correct it.
     fn initialize(&mut self, start_time: f64, log: &Logger) -> Result<(), String>;
 
-    /// Refuse a step the model cannot take sensibly (e.g. one needing 10⁹ sub-steps), before
-    /// anything changes; a refusal leaves the instance usable.
-    fn check_step(&self, _h: f64) -> Result<(), String> {
+    /// fmi2SetupExperiment's tolerance (`None` when toleranceDefined is false): a model that
+    /// integrates honours it from the next step on. Refuse a value it cannot honour.
+    fn set_tolerance(&mut self, _tolerance: Option<f64>) -> Result<(), String> {
         Ok(())
     }
 
-    /// Advance from `time` to `time + h` with the inputs held. On error the model must be
-    /// left as it was before the call.
-    fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), String>;
+    /// Refuse a step the model cannot take sensibly, before anything changes: a
+    /// [`Failure::discard`] when the model declines it for its own reasons (the master may
+    /// restore a state and retry with a smaller step), an error for a caller error.
+    fn check_step(&self, _h: f64) -> Result<(), Failure> {
+        Ok(())
+    }
+
+    /// Advance from `time` to `time + h` with the inputs held. On failure the model must be
+    /// left as it was before the call; a discard leaves the instance in stepFailed, an error
+    /// in the error state.
+    fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), Failure>;
 
     /// Whole-model consistency of a deserialized FMU state, beyond each variable's range.
     fn validate(&self) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// After a deserialized FMU state passed [`FmuModel::validate`]: recompute everything the
+    /// model derives from its parameters and state (held outputs, a design), so a blob cannot
+    /// carry forged derived data. The default keeps the blob's values (a model with none).
+    fn rederive(&mut self) -> Result<(), String> {
         Ok(())
     }
 }

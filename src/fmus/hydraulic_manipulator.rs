@@ -6,7 +6,7 @@
 
 use super::{parameter, set_parameter};
 use crate::fmi::logging::Message;
-use crate::fmi::{FmuModel, Logger};
+use crate::fmi::{Failure, FmuModel, Logger};
 use crate::plant::{
     equilibrium, motor_acceleration_and_link_torque, JointLimits, Plant, PlantParams,
 };
@@ -182,20 +182,20 @@ impl FmuModel for HydraulicManipulator {
         Ok(())
     }
 
-    fn check_step(&self, h: f64) -> Result<(), String> {
+    fn check_step(&self, h: f64) -> Result<(), Failure> {
         // ceil(h / max_step) > 1e8 exactly when h / max_step > 1e8: no ceil on the per-step path,
         // and no division either when h ≤ max_step (the usual step).
         if h > self.max_step && h / self.max_step > 1e8 {
-            return Err(format!(
+            return Err(Failure::discard(format!(
                 "communicationStepSize = {h} would take {:e} RK4 sub-steps of integrator.max_step = {}; refusing rather than hanging",
                 (h / self.max_step).ceil(),
                 self.max_step
-            ));
+            )));
         }
         Ok(())
     }
 
-    fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), String> {
+    fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), Failure> {
         self.plant.u = Vector3::from(self.io.u());
         let alpha_m = Vector3::from(self.io.alpha_m());
         let (report, alpha_m, tau) = self

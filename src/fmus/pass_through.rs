@@ -9,7 +9,7 @@
 //! `u[i]`; the controller sets `u[i]`, `sigma[i]`, `theta_d[i]`, `e[i]` to `theta_m[i]`,
 //! `omega_m[i]`, `alpha_m[i]`, `theta_m[i]`.
 
-use crate::fmi::{FmuModel, Logger};
+use crate::fmi::{Failure, FmuModel, Logger};
 use serde::{Deserialize, Serialize};
 
 /// Generated from `modelDescription/PassThroughPlant.xml` by build.rs.
@@ -72,7 +72,7 @@ impl FmuModel for PassThroughPlant {
         Ok(())
     }
 
-    fn do_step(&mut self, _time: f64, _h: f64, _log: &Logger) -> Result<(), String> {
+    fn do_step(&mut self, _time: f64, _h: f64, _log: &Logger) -> Result<(), Failure> {
         self.publish(self.io.u());
         Ok(())
     }
@@ -161,7 +161,7 @@ impl FmuModel for PassThroughController {
         Ok(())
     }
 
-    fn do_step(&mut self, _time: f64, _h: f64, _log: &Logger) -> Result<(), String> {
+    fn do_step(&mut self, _time: f64, _h: f64, _log: &Logger) -> Result<(), Failure> {
         let io = &self.io;
         self.publish([io.theta_m(), io.omega_m(), io.alpha_m(), io.theta_m()]);
         Ok(())

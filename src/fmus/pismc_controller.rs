@@ -11,7 +11,7 @@ use crate::control::{
     Limit, PismcDesign, PismcTuning, Reference, SepticMove, State9, Switching,
 };
 use crate::fmi::logging::Message;
-use crate::fmi::{FmuModel, Logger};
+use crate::fmi::{Failure, FmuModel, Logger};
 use crate::plant::{mass_matrix, PlantParams};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -409,7 +409,7 @@ impl FmuModel for PismcController {
         Ok(())
     }
 
-    fn do_step(&mut self, time: f64, h: f64, _log: &Logger) -> Result<(), String> {
+    fn do_step(&mut self, time: f64, h: f64, _log: &Logger) -> Result<(), Failure> {
         // By reference: the design (gains, nominal models, certificate) is large to copy per step.
         let design = self
             .design
