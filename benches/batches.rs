@@ -9,6 +9,8 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use common::{copy, initialized, vrs};
+use hydro_pismc::fmi::{abi, registry, Logger};
+use hydro_pismc::fmi_sys::fmi2::{fmi2Component, fmi2FMUstate};
 use hydro_pismc::fmus::{HydraulicManipulator as Plant, PismcController as Controller};
 
 const BATCHES: usize = 7;
@@ -84,4 +86,70 @@ fn main() {
     report("PismcController fmi2SetReal (9 inputs)", |_| {
         d.set_reals(black_box(&x), black_box(&[0.01; 9])).unwrap();
     });
+
+    // The ABI's own cost per call: the same fmi2GetReal through the handle registry (lookup,
+    // lock, panic guard, release); the difference to the line above is what a call pays for
+    // sound handles and the busy check.
+    let handle =
+        registry::insert(copy(&controller), Logger::silent()).unwrap() as usize as fmi2Component;
+    report(
+        "PismcController fmi2GetReal (12 outputs) via the ABI",
+        |_| {
+            // SAFETY: the buffers hold 12 values each.
+            let s = unsafe {
+                abi::get_real::<Controller>(handle, outputs.as_ptr(), 12, y.as_mut_ptr())
+            };
+            black_box(s);
+        },
+    );
+    abi::free_instance::<Controller>(handle);
+
+    // fmi2GetReal in initialization mode answers from the cached preview of the initial values
+    // (issue 12, item 12): the first call computes it (the design and its certificate), the
+    // rest read it.
+    let mut init = hydro_pismc::fmi::Instance::<Controller>::new(Logger::silent());
+    init.setup_experiment(None, 0.0, None).unwrap();
+    init.enter_initialization_mode().unwrap();
+    let started = Instant::now();
+    init.get_reals(&outputs, &mut y).unwrap();
+    let first = started.elapsed().as_secs_f64() * 1e9;
+    report("PismcController fmi2GetReal in initialization mode", |_| {
+        init.get_reals(black_box(&outputs), &mut y).unwrap();
+        black_box(&y);
+    });
+    println!(
+        "{:<52} {first:9.0} ns (the design, once)",
+        "  its first call"
+    );
+
+    fmu_states();
+}
+
+/// fmi2SetFMUstate + fmi2FreeFMUstate per state with 10^5 states outstanding (issue 12, item 10):
+/// the state registry's lookups must not grow with the number of states.
+fn fmu_states() {
+    const STATES: usize = 100_000;
+    let plant = initialized::<Plant>(&[("payload", 10.0)]);
+    let handle =
+        registry::insert(copy(&plant), Logger::silent()).unwrap() as usize as fmi2Component;
+    let mut states: Vec<fmi2FMUstate> = (0..STATES)
+        .map(|_| {
+            let mut s: fmi2FMUstate = std::ptr::null_mut();
+            // SAFETY: `s` is a valid out-pointer.
+            assert_eq!(unsafe { abi::get_fmu_state::<Plant>(handle, &mut s) }, 0);
+            s
+        })
+        .collect();
+    let started = Instant::now();
+    for s in states.iter_mut() {
+        assert_eq!(abi::set_fmu_state::<Plant>(handle, *s), 0);
+        // SAFETY: `s` is a valid pointer to a state of this instance.
+        assert_eq!(unsafe { abi::free_fmu_state::<Plant>(handle, s) }, 0);
+    }
+    let per_state = started.elapsed().as_secs_f64() * 1e9 / STATES as f64;
+    println!(
+        "{:<52} {per_state:7.1} ns per state",
+        "fmi2SetFMUstate + fmi2FreeFMUstate (1e5 outstanding)"
+    );
+    abi::free_instance::<Plant>(handle);
 }

@@ -5,45 +5,13 @@
 //! them into slices, and runs the safe [`Instance`] method inside `catch_unwind`, so no panic
 //! crosses the ABI: a panic is logged, the instance enters the error state, and fmi2Error returns.
 
-use super::fmu_state::Snapshot;
 use super::instance::{Failure, Instance, Kind, Status};
 use super::logging::Logger;
 use super::model::FmuModel;
+use super::registry::{self, Freed, Refusal};
 use fmi_sys::fmi2::*;
 use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-
-/// "HYDROFMU": the family part of every handle's marker.
-const MAGIC: u64 = 0x4859_4452_4f46_4d55;
-
-/// The marker of a live instance of the model with this GUID: [`MAGIC`] mixed with the GUID's
-/// FNV-1a hash, so a handle of another FMU of this family loaded in the same process is
-/// recognised as foreign, not trusted. Cleared on free, so a stale handle is refused too.
-const fn marker(guid: &str) -> u64 {
-    let bytes = guid.as_bytes();
-    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut i = 0;
-    while i < bytes.len() {
-        hash = (hash ^ bytes[i] as u64).wrapping_mul(0x0100_0000_01b3);
-        i += 1;
-    }
-    MAGIC ^ hash
-}
-
-/// A larger array count than this cannot be a real request and is refused before it is read.
-const MAX_COUNT: usize = 1 << 20;
-
-/// What an `fmi2Component` points to. `repr(C)` puts the marker first, at offset 0 for every
-/// model, so it can be read before the pointer is trusted to be a `Handle<M>`.
-#[repr(C)]
-pub struct Handle<M: FmuModel> {
-    magic: u64,
-    pub instance: Instance<M>,
-}
-
-impl<M: FmuModel> Handle<M> {
-    const MARKER: u64 = marker(M::GUID);
-}
 
 pub const TYPES_PLATFORM: &CStr = c"default";
 pub const VERSION: &CStr = c"2.0";
@@ -73,38 +41,45 @@ fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// # Safety
-/// `c` must be NULL or a pointer this library returned from `fmi2Instantiate` for `M`.
-unsafe fn handle<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Handle<M>> {
-    if c.is_null() {
-        return None;
+/// The registry token an `fmi2Component` carries (see [`registry`]): never dereferenced.
+fn token(c: fmi2Component) -> u64 {
+    c as usize as u64
+}
+
+/// A refused handle: a busy instance's refusal reaches its host's logger (the registry keeps
+/// a copy for that); an unknown handle has no logger to tell, so the status alone reports it.
+fn refuse(c: fmi2Component, function: &str, why: Refusal) -> fmi2Status {
+    if let Refusal::Busy { .. } = why {
+        registry::report(token(c), |log| log.error(&why.describe(function)));
     }
-    // Only the first word is read until it proves that `c` is a live Handle<M>.
-    let marker = (c as *const u64).read_unaligned();
-    (marker == Handle::<M>::MARKER).then(|| &mut *(c as *mut Handle<M>))
+    fmi2Status_fmi2Error
 }
 
 /// Runs `f` on the instance behind `c`, catching panics and mapping the result to a status.
-///
-/// # Safety
-/// As for [`handle`].
-pub unsafe fn with_instance<M: FmuModel>(
+/// The instance is locked for the call (see [`registry`]): a nested or concurrent call on it
+/// is refused, and a free requested meanwhile happens when this call returns.
+pub fn with_instance<M: FmuModel>(
     c: fmi2Component,
     function: &str,
     f: impl FnOnce(&mut Instance<M>) -> Result<Status, Failure>,
 ) -> fmi2Status {
-    let Some(h) = handle::<M>(c) else {
-        return fmi2Status_fmi2Error;
+    let mut access = match registry::access::<Instance<M>>(token(c)) {
+        Ok(a) => a,
+        Err(why) => return refuse(c, function, why),
     };
-    h.instance.log.call(|| function.to_string());
-    match catch_unwind(AssertUnwindSafe(|| f(&mut h.instance))) {
-        Ok(result) => status(result, &h.instance.log),
+    let inst = access.get();
+    inst.log.call(|| function.to_string());
+    inst.log.take_warned();
+    match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
+        // A call that raised a warning and succeeded returns fmi2Warning (its caveat is logged).
+        Ok(Ok(Status::Ok)) if inst.log.take_warned() => fmi2Status_fmi2Warning,
+        Ok(result) => status(result, &inst.log),
         Err(payload) => {
-            h.instance.log.error(&format!(
+            inst.log.error(&format!(
                 "{function}: internal error ({}); the instance is now in the error state",
                 panic_text(payload.as_ref())
             ));
-            h.instance.poison();
+            inst.poison();
             fmi2Status_fmi2Error
         }
     }
@@ -119,9 +94,6 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], F
     if ptr.is_null() {
         return Err(format!("{what} is NULL but its count is {n}").into());
     }
-    if n > MAX_COUNT {
-        return Err(format!("{what}: count {n} is implausibly large").into());
-    }
     Ok(std::slice::from_raw_parts(ptr, n))
 }
 
@@ -134,10 +106,19 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut 
     if ptr.is_null() {
         return Err(format!("{what} is NULL but its count is {n}").into());
     }
-    if n > MAX_COUNT {
-        return Err(format!("{what}: count {n} is implausibly large").into());
-    }
     Ok(std::slice::from_raw_parts_mut(ptr, n))
+}
+
+/// A conversion buffer for `n` values, refused rather than aborting when memory runs out (the
+/// standard sets no limit on the count; the caller's arrays already hold `n` values).
+fn buffer<T>(n: usize, function: &str) -> Result<Vec<T>, Failure> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| {
+        Failure::error(format!(
+            "{function}: cannot allocate a buffer for {n} values"
+        ))
+    })?;
+    Ok(v)
 }
 
 /// # Safety
@@ -199,25 +180,43 @@ pub unsafe fn instantiate<M: FmuModel>(
                 ))
             }
         }
-        let handle = Box::new(Handle {
-            magic: Handle::<M>::MARKER,
-            instance: Instance::<M>::new(log),
-        });
-        Box::into_raw(handle) as fmi2Component
+        if name.trim().is_empty() {
+            return refuse(format!(
+                "instanceName \"{name}\" is white space only (FMI 2.0 §2.1.5 asks for a non-empty name)"
+            ));
+        }
+        let reporter = log.reporter();
+        match registry::insert(Instance::<M>::new(log), reporter) {
+            Ok(token) => token as usize as fmi2Component,
+            Err(e) => {
+                eprintln!("{}: fmi2Instantiate({name}): {e}", M::MODEL_IDENTIFIER);
+                std::ptr::null_mut()
+            }
+        }
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
 
-/// # Safety
-/// `c` must be NULL or a live instance of `M`; it is invalid afterwards.
-pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
-    let Some(h) = handle::<M>(c) else { return };
+/// Frees at once, or, while the instance is inside a call (re-entered from the logger, or on
+/// another thread), when that call returns. Any other handle is ignored.
+pub fn free_instance<M: FmuModel>(c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        h.instance.log.call(|| "fmi2FreeInstance".into());
-        h.magic = 0;
-        let mut h = Box::from_raw(h as *mut Handle<M>);
-        for addr in h.instance.fmu_states.drain(..) {
-            drop(Box::from_raw(addr as *mut Snapshot<M>));
+        // The call is logged while the instance is held, like any other call: a logger that
+        // calls back in from here meets a busy instance.
+        match registry::access::<Instance<M>>(token(c)) {
+            Ok(mut access) => access.get().log.call(|| "fmi2FreeInstance".into()),
+            Err(Refusal::Unknown) => return,
+            Err(Refusal::Busy { .. }) => {}
+        }
+        match registry::free::<Instance<M>>(token(c)) {
+            Ok(Freed::Now(instance)) => drop(instance),
+            Ok(Freed::Deferred) => registry::report(token(c), |log| {
+                log.call(|| {
+                    "fmi2FreeInstance: the instance is inside another call; it is freed when that call returns".into()
+                })
+            }),
+            // Freed meanwhile (a nested fmi2FreeInstance from the logger, carried out above).
+            Err(_) => {}
         }
     }));
 }
@@ -261,7 +260,8 @@ pub unsafe fn get_values<M: FmuModel, T: Copy + Default, C: Copy>(
     with_instance::<M>(c, function, |inst| {
         let vrs = slice(vr, n, &format!("{function}: vr"))?;
         let out = slice_mut(value, n, &format!("{function}: value"))?;
-        let mut buffer = vec![T::default(); n];
+        let mut buffer = buffer(n, function)?;
+        buffer.resize(n, T::default());
         get(inst, vrs, &mut buffer)?;
         for (o, b) in out.iter_mut().zip(buffer) {
             *o = convert(b);
@@ -284,7 +284,8 @@ pub unsafe fn set_values<M: FmuModel, T: Copy, C: Copy>(
     with_instance::<M>(c, function, |inst| {
         let vrs = slice(vr, n, &format!("{function}: vr"))?;
         let values = slice(value, n, &format!("{function}: value"))?;
-        let converted: Vec<T> = values.iter().map(|&v| convert(v)).collect();
+        let mut converted = buffer(n, function)?;
+        converted.extend(values.iter().map(|&v| convert(v)));
         set(inst, vrs, &converted)?;
         Ok(Status::Ok)
     })
@@ -348,57 +349,31 @@ pub unsafe fn strings<M: FmuModel>(
     })
 }
 
+/// An `fmi2FMUstate` is a token of the instance's state registry ([`Instance::states`]), never
+/// dereferenced: a state this instance did not hand out, or freed, is refused by lookup.
+fn state_token(state: fmi2FMUstate) -> u64 {
+    state as usize as u64
+}
+
 /// # Safety
 /// `state` NULL or a valid pointer to an `fmi2FMUstate`.
 pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     with_instance::<M>(c, "fmi2GetFMUstate", |inst| {
         let slot = state.as_mut().ok_or("fmi2GetFMUstate: FMUstate is NULL")?;
         let snapshot = inst.snapshot("fmi2GetFMUstate")?;
-        store_snapshot(inst, slot, snapshot, "fmi2GetFMUstate")
+        let existing = (!slot.is_null()).then(|| state_token(*slot));
+        let token = inst.states.store(existing, snapshot, "fmi2GetFMUstate")?;
+        *slot = token as usize as fmi2FMUstate;
+        Ok(Status::Ok)
     })
 }
 
-/// Writes into an existing state of this instance, or hands out a new one.
-unsafe fn store_snapshot<M: FmuModel>(
-    inst: &mut Instance<M>,
-    slot: &mut fmi2FMUstate,
-    snapshot: Snapshot<M>,
-    function: &str,
-) -> Result<Status, Failure> {
-    if slot.is_null() {
-        let ptr = Box::into_raw(Box::new(snapshot));
-        inst.fmu_states.push(ptr as usize);
-        *slot = ptr as fmi2FMUstate;
-    } else {
-        let existing = owned_state(inst, *slot, function)?;
-        *existing = snapshot;
-    }
-    Ok(Status::Ok)
-}
-
-/// The FMU state behind `state`, if this instance handed it out and has not freed it.
-unsafe fn owned_state<'a, M: FmuModel>(
-    inst: &Instance<M>,
-    state: fmi2FMUstate,
-    function: &str,
-) -> Result<&'a mut Snapshot<M>, Failure> {
-    if state.is_null() {
-        return Err(format!("{function}: FMUstate is NULL").into());
-    }
-    if !inst.fmu_states.contains(&(state as usize)) {
-        return Err(format!(
-            "{function}: FMUstate {state:p} was not created by this instance (or was freed)"
-        )
-        .into());
-    }
-    Ok(&mut *(state as *mut Snapshot<M>))
-}
-
-/// # Safety
-/// `state` any value; it is only dereferenced if this instance owns it.
-pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+pub fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     with_instance::<M>(c, "fmi2SetFMUstate", |inst| {
-        let snapshot = owned_state(inst, state, "fmi2SetFMUstate")?.clone();
+        let snapshot = inst
+            .states
+            .get(state_token(state), "fmi2SetFMUstate")?
+            .clone();
         inst.restore(&snapshot)?;
         Ok(Status::Ok)
     })
@@ -416,16 +391,14 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
         if slot.is_null() {
             return Ok(Status::Ok); // the standard: a NULL state is ignored
         }
-        owned_state(inst, *slot, "fmi2FreeFMUstate")?;
-        inst.fmu_states.retain(|&a| a != *slot as usize);
-        drop(Box::from_raw(*slot as *mut Snapshot<M>));
+        inst.states.free(state_token(*slot), "fmi2FreeFMUstate")?;
         *slot = std::ptr::null_mut();
         Ok(Status::Ok)
     })
 }
 
 /// # Safety
-/// `size` NULL or writable; `state` any value.
+/// `size` NULL or writable.
 pub unsafe fn serialized_size<M: FmuModel>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -439,14 +412,17 @@ pub unsafe fn serialized_size<M: FmuModel>(
         let size = size
             .as_mut()
             .ok_or("fmi2SerializedFMUstateSize: size is NULL")?;
-        let bytes = owned_state(inst, state, "fmi2SerializedFMUstateSize")?.encode()?;
+        let bytes = inst
+            .states
+            .get(state_token(state), "fmi2SerializedFMUstateSize")?
+            .encode()?;
         *size = bytes.len();
         Ok(Status::Ok)
     })
 }
 
 /// # Safety
-/// `bytes` NULL or writable for `size`; `state` any value.
+/// `bytes` NULL or writable for `size`.
 pub unsafe fn serialize<M: FmuModel>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -458,7 +434,10 @@ pub unsafe fn serialize<M: FmuModel>(
             super::state_machine::Call::FmuState,
             "fmi2SerializeFMUstate",
         )?;
-        let encoded = owned_state(inst, state, "fmi2SerializeFMUstate")?.encode()?;
+        let encoded = inst
+            .states
+            .get(state_token(state), "fmi2SerializeFMUstate")?
+            .encode()?;
         if size < encoded.len() {
             return Err(format!(
                 "fmi2SerializeFMUstate: size {size} is smaller than the state's {} bytes",
@@ -476,6 +455,10 @@ pub unsafe fn serialize<M: FmuModel>(
     })
 }
 
+/// A non-NULL `*FMUstate` on entry names a state of this instance to overwrite, as in
+/// fmi2GetFMUstate (the Reference FMUs read it so too); one this instance does not own is refused
+/// and left as it was. NULL asks for a new state.
+///
 /// # Safety
 /// `bytes` NULL or readable for `size`; `state` NULL or a valid pointer to an `fmi2FMUstate`.
 pub unsafe fn deserialize<M: FmuModel>(
@@ -496,8 +479,16 @@ pub unsafe fn deserialize<M: FmuModel>(
             size,
             "fmi2DeSerializeFMUstate: serializedState",
         )?;
+        let existing = (!slot.is_null()).then(|| state_token(*slot));
+        if let Some(t) = existing {
+            inst.states.get(t, "fmi2DeSerializeFMUstate")?;
+        }
         let snapshot = inst.deserialize(raw)?;
-        store_snapshot(inst, slot, snapshot, "fmi2DeSerializeFMUstate")
+        let token = inst
+            .states
+            .store(existing, snapshot, "fmi2DeSerializeFMUstate")?;
+        *slot = token as usize as fmi2FMUstate;
+        Ok(Status::Ok)
     })
 }
 
@@ -542,6 +533,8 @@ pub unsafe fn status_query<M: FmuModel, T>(
     query: impl FnOnce(&Instance<M>) -> Result<T, Failure>,
 ) -> fmi2Status {
     with_instance::<M>(c, function, |inst| {
+        // The call order first: a kind it cannot answer is a discard only where it may be asked.
+        inst.require(super::state_machine::Call::GetStatus, function)?;
         let slot = out
             .as_mut()
             .ok_or_else(|| format!("{function}: value is NULL"))?;

@@ -15,9 +15,15 @@
 //! Decoding rejects a wrong magic, version, GUID, length or checksum before it looks at the
 //! payload, and the layer then range-checks every variable of the decoded model.
 
+use super::error::Failure;
 use super::model::FmuModel;
 use super::state_machine::FmiState;
 use serde::{Deserialize, Serialize};
+use std::collections::hash_map::RandomState;
+use std::collections::HashMap;
+use std::hash::{BuildHasher, Hasher};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::OnceLock;
 
 const MAGIC: &[u8; 8] = b"HPFMUST\0";
 /// Bump when the payload layout of any model changes; older blobs are then refused.
@@ -122,5 +128,78 @@ impl<'a> Reader<'a> {
         let mut a = [0u8; N];
         a.copy_from_slice(self.take(N)?);
         Ok(a)
+    }
+}
+
+/// The FMU states an instance handed out and has not freed, by token. A token is what the host
+/// holds as `fmi2FMUstate`; lookups are O(1) and never dereference a caller's pointer.
+pub struct States<M> {
+    by_token: HashMap<u64, Snapshot<M>>,
+}
+
+impl<M> Default for States<M> {
+    fn default() -> Self {
+        States {
+            by_token: HashMap::new(),
+        }
+    }
+}
+
+/// Tokens come from one counter per library, starting at a random base, so a state of another
+/// instance (or of another library) is not found by accident.
+fn next_token() -> u64 {
+    static NEXT: OnceLock<AtomicU64> = OnceLock::new();
+    let next = NEXT.get_or_init(|| {
+        let mut h = RandomState::new().build_hasher();
+        h.write_usize(&NEXT as *const _ as usize);
+        // Below 2^62, so the counter never wraps to 0 in practice.
+        AtomicU64::new((h.finish() >> 2) | 1)
+    });
+    next.fetch_add(1, Ordering::Relaxed)
+}
+
+impl<M> States<M> {
+    /// Keeps `snapshot` under `existing` (a state this instance owns, overwritten) or a new
+    /// token, and returns the token.
+    pub fn store(
+        &mut self,
+        existing: Option<u64>,
+        snapshot: Snapshot<M>,
+        function: &str,
+    ) -> Result<u64, Failure> {
+        let token = match existing {
+            Some(t) => {
+                self.get(t, function)?;
+                t
+            }
+            None => next_token(),
+        };
+        self.by_token.insert(token, snapshot);
+        Ok(token)
+    }
+
+    pub fn get(&self, token: u64, function: &str) -> Result<&Snapshot<M>, Failure> {
+        if token == 0 {
+            return Err(Failure::error(format!("{function}: FMUstate is NULL")));
+        }
+        self.by_token.get(&token).ok_or_else(|| {
+            Failure::error(format!(
+                "{function}: FMUstate {token:#x} was not created by this instance (or was freed)"
+            ))
+        })
+    }
+
+    pub fn free(&mut self, token: u64, function: &str) -> Result<(), Failure> {
+        self.get(token, function)?;
+        self.by_token.remove(&token);
+        Ok(())
+    }
+
+    pub fn len(&self) -> usize {
+        self.by_token.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.by_token.is_empty()
     }
 }

@@ -2,11 +2,12 @@
 //! The ABI shims in [`super::abi`] turn raw pointers into slices and call these methods; every
 //! method checks the call order first and refuses bad arguments before it changes anything.
 
-use super::fmu_state::Snapshot;
+use super::fmu_state::{Snapshot, States};
 use super::logging::{Category, Logger};
 use super::model::FmuModel;
 use super::state_machine::{allowed, Call, FmiState};
 use super::variables::{Causality, ValueType, Variable};
+use std::cell::OnceCell;
 
 /// How a successful call ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -17,8 +18,12 @@ pub enum Status {
 
 pub use super::error::{Failure, Kind};
 
-/// A communication point must match the instance's time to this relative tolerance.
-pub const TIME_TOLERANCE: f64 = 1e-9;
+/// A communication point may differ from the instance's time by this many units in the last
+/// place of that time (a master that sums its steps and one that multiplies them agree to a few
+/// ulps), or by this fraction of the last step, whichever is larger; never by a fraction of |t|,
+/// which at a Unix-epoch start time (1.7e9 s) would admit whole seconds.
+const TIME_ULPS: f64 = 64.0;
+const TIME_STEP_FRACTION: f64 = 1e-6;
 
 pub struct Instance<M: FmuModel> {
     pub log: Logger,
@@ -27,9 +32,22 @@ pub struct Instance<M: FmuModel> {
     start_time: f64,
     stop_time: Option<f64>,
     model: M,
-    /// Addresses of the FMU states this instance handed out and has not freed; a pointer not in
-    /// this list is refused without being dereferenced.
-    pub(crate) fmu_states: Vec<usize>,
+    /// The FMU states this instance handed out and has not freed.
+    pub states: States<M>,
+    /// The last step size, for the communication-point tolerance.
+    last_step: f64,
+    /// What exitInitializationMode would compute from the values set so far: built by the first
+    /// fmi2GetXXX in initialization mode, dropped by anything that changes the model.
+    preview: OnceCell<Result<M, String>>,
+}
+
+/// The spacing of doubles at `t` (an ulp).
+fn ulp(t: f64) -> f64 {
+    let t = t.abs();
+    if t < f64::MIN_POSITIVE {
+        return f64::from_bits(1);
+    }
+    f64::from_bits(t.to_bits() + 1) - t
 }
 
 /// The refusal of a value reference no variable of that type has (off the per-value path).
@@ -67,7 +85,9 @@ impl<M: FmuModel> Instance<M> {
             start_time: 0.0,
             stop_time: None,
             model: with_start_values(M::new()),
-            fmu_states: Vec::new(),
+            states: States::default(),
+            last_step: 0.0,
+            preview: OnceCell::new(),
         }
     }
 
@@ -149,6 +169,7 @@ impl<M: FmuModel> Instance<M> {
         self.model
             .set_tolerance(tolerance)
             .map_err(|e| format!("fmi2SetupExperiment: {e}"))?;
+        self.preview.take();
         self.start_time = start_time;
         self.time = start_time;
         self.stop_time = stop_time;
@@ -157,15 +178,19 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn enter_initialization_mode(&mut self) -> Result<(), Failure> {
         self.require(Call::EnterInitializationMode, "fmi2EnterInitializationMode")?;
+        self.preview.take();
         self.state = FmiState::InitializationMode;
         Ok(())
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<(), Failure> {
         self.require(Call::ExitInitializationMode, "fmi2ExitInitializationMode")?;
+        // Not the cached preview: it was computed with a silent logger, and the initialization's
+        // events and warnings are the host's to see.
         let model = self
             .initialized(&self.log)
             .map_err(|e| format!("fmi2ExitInitializationMode: {e}"))?;
+        self.preview.take();
         self.model = model;
         self.time = self.start_time;
         self.state = FmiState::StepComplete;
@@ -205,6 +230,8 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn reset(&mut self) -> Result<(), Failure> {
         self.require(Call::Reset, "fmi2Reset")?;
+        self.preview.take();
+        self.last_step = 0.0;
         self.model = with_start_values(M::new());
         self.state = FmiState::Instantiated;
         self.time = 0.0;
@@ -234,17 +261,19 @@ impl<M: FmuModel> Instance<M> {
     ) -> Result<(), Failure> {
         self.require(Call::Get, function)?;
         // In initialization mode the initial unknowns are what exitInitializationMode would
-        // compute from the values set so far (FMI 2.0 §3.2.3): compute them on a copy.
-        let preview;
+        // compute from the values set so far (FMI 2.0 §3.2.3): computed on a copy, once until
+        // the next change.
         let model = if self.state == FmiState::InitializationMode {
             // Unknown references first, so that the refusal names them rather than the preview.
             for &vr in vrs {
                 self.lookup(value_type, vr, function)?;
             }
-            preview = self.initialized(&Logger::silent()).map_err(|e| {
-                format!("{function}: the initial values cannot be computed yet: {e}")
-            })?;
-            &preview
+            self.preview
+                .get_or_init(|| self.initialized(&Logger::silent()))
+                .as_ref()
+                .map_err(|e| {
+                    format!("{function}: the initial values cannot be computed yet: {e}")
+                })?
         } else {
             &self.model
         };
@@ -306,6 +335,9 @@ impl<M: FmuModel> Instance<M> {
                 }
             }
         }
+        if !vrs.is_empty() {
+            self.preview.take();
+        }
         for (&vr, &value) in vrs.iter().zip(values) {
             set(&mut self.model, vr, value);
         }
@@ -347,7 +379,7 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn do_step(&mut self, current_point: f64, h: f64) -> Result<Status, Failure> {
         self.require(Call::DoStep, "fmi2DoStep")?;
-        let tolerance = TIME_TOLERANCE * self.time.abs().max(1.0);
+        let tolerance = (TIME_ULPS * ulp(self.time)).max(TIME_STEP_FRACTION * self.last_step);
         if !current_point.is_finite() || (current_point - self.time).abs() > tolerance {
             return Err(format!(
                 "fmi2DoStep: currentCommunicationPoint = {current_point} is not the instance's time {}",
@@ -362,6 +394,7 @@ impl<M: FmuModel> Instance<M> {
             .into());
         }
         if let Some(stop) = self.stop_time {
+            let tolerance = (TIME_ULPS * ulp(stop)).max(TIME_STEP_FRACTION * h);
             if current_point + h > stop + tolerance {
                 return Err(format!(
                     "fmi2DoStep: the step to {} passes the stop time {stop}",
@@ -378,6 +411,7 @@ impl<M: FmuModel> Instance<M> {
                 .step_failed(failure.context(format_args!("fmi2DoStep at t = {current_point}"))));
         }
         self.time = current_point + h;
+        self.last_step = h;
         Ok(Status::Ok)
     }
 
@@ -406,6 +440,8 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
         self.require(Call::FmuState, "fmi2SetFMUstate")?;
+        self.preview.take();
+        self.last_step = 0.0;
         self.state = snapshot.state;
         self.time = snapshot.time;
         self.start_time = snapshot.start_time;

@@ -1,12 +1,22 @@
 //! Logging through the host's `fmi2CallbackLogger`, honouring `fmi2SetDebugLogging` per category.
-//! Errors are always reported. Messages are passed as a printf format with every `%` doubled, so a
+//! Errors and discards are always reported. Messages are passed as a printf format with every `%` doubled, so a
 //! `%` in a message is never read as a directive, and interior NULs are replaced.
 
 use fmi_sys::fmi2::{
     fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
     fmi2Status_fmi2Error, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
 };
+use std::cell::Cell;
 use std::ffi::CString;
+
+thread_local! {
+    /// How many logger callbacks this thread is inside.
+    static CALLBACK_DEPTH: Cell<u32> = const { Cell::new(0) };
+}
+const MAX_CALLBACK_DEPTH: u32 = 2;
+
+/// Refusals are always reported: errors, and discards (a request the model declined, with why).
+const ALWAYS_ON: u8 = (1 << Category::Error as u8) | (1 << Category::Discard as u8);
 
 /// The log categories declared in every model description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,11 +79,15 @@ impl Message {
 }
 
 /// Per-instance logger: the callback, its environment, and which categories are switched on.
+#[derive(Clone)]
 pub struct Logger {
     callback: fmi2CallbackLogger,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
     enabled: u8,
+    /// A warning was raised since the last [`Logger::take_warned`] (shown to the host or not):
+    /// the call then returns fmi2Warning, the standard's "the result comes with a caveat".
+    warned: Cell<bool>,
 }
 
 // SAFETY: the environment pointer is only passed back to the host's own callback, which the
@@ -91,7 +105,8 @@ impl Logger {
             callback,
             environment,
             instance_name: to_c_string(instance_name),
-            enabled: Category::Error.bit(),
+            enabled: ALWAYS_ON,
+            warned: Cell::new(false),
         };
         logger.set_all(logging_on);
         logger
@@ -102,16 +117,25 @@ impl Logger {
         Logger::new(None, std::ptr::null_mut(), "", false)
     }
 
+    /// A copy that reports errors only: what the registry keeps to tell the host about calls it
+    /// refuses while the instance is busy.
+    pub fn reporter(&self) -> Logger {
+        Logger {
+            enabled: ALWAYS_ON,
+            ..self.clone()
+        }
+    }
+
     /// `loggingOn` for all categories (nCategories = 0 in fmi2SetDebugLogging).
     pub fn set_all(&mut self, on: bool) {
-        self.enabled = if on { 0xff } else { Category::Error.bit() };
+        self.enabled = if on { 0xff } else { ALWAYS_ON };
     }
 
     pub fn set(&mut self, category: Category, on: bool) {
         if on {
             self.enabled |= category.bit();
-        } else if category != Category::Error {
-            self.enabled &= !category.bit();
+        } else {
+            self.enabled &= !category.bit() | ALWAYS_ON;
         }
     }
 
@@ -128,7 +152,15 @@ impl Logger {
         self.emit(fmi2Status_fmi2Discard, Category::Discard, text);
     }
 
+    /// Whether a warning was raised since the last call of this, and resets it.
+    pub fn take_warned(&self) -> bool {
+        self.warned.replace(false)
+    }
+
     pub fn log(&self, message: &Message) {
+        if message.category == Category::Warning {
+            self.warned.set(true);
+        }
         let status = match message.category {
             Category::Error => fmi2Status_fmi2Error,
             Category::Warning => fmi2Status_fmi2Warning,
@@ -151,8 +183,16 @@ impl Logger {
         let Some(callback) = self.callback else {
             return;
         };
-        let format = to_c_string(&text.replace('%', "%%"));
+        // A logger that calls back into the FMU may be told of that call's refusal once; what
+        // that second message's callback does is not reported again (no unbounded recursion).
+        let depth = CALLBACK_DEPTH.with(Cell::get);
+        if depth >= MAX_CALLBACK_DEPTH {
+            return;
+        }
+        // '%' would be a printf directive, '#' the start of a variable reference (§2.1.5).
+        let format = to_c_string(&text.replace('%', "%%").replace('#', "##"));
         let category = to_c_string(category.name());
+        CALLBACK_DEPTH.with(|d| d.set(depth + 1));
         // SAFETY: all strings are valid NUL-terminated C strings that outlive the call; the
         // format has no unescaped directive, so the callee reads no variadic argument.
         unsafe {
@@ -164,6 +204,7 @@ impl Logger {
                 format.as_ptr(),
             );
         }
+        CALLBACK_DEPTH.with(|d| d.set(depth));
     }
 }
 

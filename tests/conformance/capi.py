@@ -150,6 +150,9 @@ class Library:
         self._free = ctypes.cast(_LIBC.free, FREE)
         self._step_finished = STEP_FINISHED(lambda env, status: None)
         self.unlogged = 0  # messages for an environment nobody registered
+        # env -> a function called with each record, inside the logger callback (the re-entrancy
+        # harness calls back into the FMU from there).
+        self.hooks: dict[int, object] = {}
 
     @classmethod
     def open(cls, fmu: str | Path) -> Library:
@@ -181,9 +184,11 @@ class Library:
         if records is None:
             self.unlogged += 1
             return
-        records.append(
-            LogRecord(int(status), (category or b"").decode("utf-8", "replace"), (message or b"").decode("utf-8", "replace"))
-        )
+        record = LogRecord(int(status), (category or b"").decode("utf-8", "replace"), (message or b"").decode("utf-8", "replace"))
+        records.append(record)
+        hook = self.hooks.get(env or 0)
+        if hook is not None:
+            hook(record)
 
     def callbacks(self, env: int, *, logger: bool = True) -> CallbackFunctions:
         cb = CallbackFunctions()

@@ -30,7 +30,7 @@ from ctypes import c_char_p, c_double, c_int, c_size_t, c_void_p
 from dataclasses import dataclass, field
 
 from . import table as T
-from .capi import ERROR, FUNCTIONS, LAST_SUCCESSFUL_TIME, OK, TERMINATED, Library, doubles, ints, uints
+from .capi import ERROR, FUNCTIONS, LAST_SUCCESSFUL_TIME, OK, TERMINATED, WARNING, Library, doubles, ints, uints
 
 H = 1e-4
 
@@ -124,7 +124,7 @@ def drive(lib: Library, prof: dict, state: str) -> Case:
         for k in range(100):
             inst.set_reals(prof["error_inputs"])
             h = prof["error_h"]
-            if inst.call("fmi2DoStep", case.time, h, 1) != OK:
+            if inst.call("fmi2DoStep", case.time, h, 1) not in (OK, WARNING):
                 break
             case.time += h
         else:

@@ -49,7 +49,7 @@ from ctypes import c_char_p, c_double, c_int, c_size_t, c_uint, c_void_p
 from dataclasses import dataclass, field
 
 from . import table as T
-from .capi import ERROR, LAST_SUCCESSFUL_TIME, OK, WARNING, Library, doubles, ints, uints
+from .capi import DISCARD, ERROR, LAST_SUCCESSFUL_TIME, OK, WARNING, Library, doubles, ints, uints
 from .matrix import Case, identify, profile
 
 MAX_COUNT = 1 << 20  # the FMUs refuse larger counts before reading
@@ -182,7 +182,7 @@ class Harness:
             self.history.setdefault(env, deque(maxlen=300)).append(f"[{self.calls}] {desc} -> {result}")
         if function not in ("fmi2Instantiate", "fmi2FreeInstance", "fmi2GetTypesPlatform", "fmi2GetVersion"):
             self.by_status[result] += 1
-            if result not in (OK, WARNING, ERROR):
+            if result not in (OK, WARNING, DISCARD, ERROR):
                 self.fail(f"{desc} returned status {result}")
         return result
 
@@ -694,6 +694,8 @@ class Harness:
         errors = [m for m in msgs if m.status == ERROR]
         if status == ERROR and not errors:
             self.fail(f"{function}({label}) returned fmi2Error without logging why")
+        if status == DISCARD and not any(m.status == DISCARD for m in msgs):
+            self.fail(f"{function}({label}) returned fmi2Discard without logging why")
         del inst.log[:]  # keep memory bounded
         if table_refuses:
             self.checks["calls the table forbids"] += 1
@@ -706,6 +708,11 @@ class Harness:
                 self.checks["refused calls checked byte-identical"] += 1
                 if self.fingerprint(sh) != before:
                     self.fail(f"a refused {function} changed the instance")
+            return
+        if status == DISCARD and function == "fmi2DoStep":
+            # The standard's transition: a discarded step leaves the slave in stepFailed.
+            sh.state = T.STEP_FAILED if state == T.STEP_COMPLETE else None
+            self.checks["steps discarded (stepFailed)"] += 1
             return
         if status in (OK, WARNING):
             if state is not None and function in T.NEXT_STATE:
@@ -735,6 +742,11 @@ class Harness:
         self.checks["states re-identified"] += 1
         case = Case(sh.lib, sh.prof, sh.inst, sh.state or "unknown")
         state = identify(case, lambda f, *a: self.invoke(sh.lib, f, sh.inst.handle, *a, label="resync"))
+        if state == T.TERMINATED:
+            # The identifying calls answer alike in stepFailed and terminated; fmi2Terminate
+            # tells them apart (refused in terminated, allowed in stepFailed, which it leaves
+            # for terminated), so afterwards the instance is in terminated either way.
+            self.invoke(sh.lib, "fmi2Terminate", sh.inst.handle, label="resync")
         if state == "unknown" and self.trace:
             print(f"    unidentified: {[r.text for r in sh.inst.log[-3:]]}", file=sys.stderr)
         sh.state = None if state == "unknown" else state

@@ -6,9 +6,12 @@ It is written from the standard, not from src/fmi/state_machine.rs: the conforma
 compares the FMU against this table, so a disagreement shows up as a failing cell.
 
 States of the standard: startAndEnd, instantiated, initializationMode, stepComplete,
-stepInProgress, stepFailed, stepCanceled, terminated, error, fatal. A synchronous FMU that never
-returns fmi2Discard or fmi2Pending (ours) never enters stepInProgress, stepFailed or
-stepCanceled, and it never returns fmi2Fatal; those columns are kept for completeness.
+stepInProgress, stepFailed, stepCanceled, terminated, error, fatal. Ours is synchronous (never
+fmi2Pending: no stepInProgress or stepCanceled) and never returns fmi2Fatal. It enters stepFailed
+when it discards a step (a step it declines before changing anything); the matrix does not drive
+instances there (the identifying calls cannot tell it from terminated), the randomised misuse
+harness follows the transition and checks the table's stepFailed column, and
+tests/python/test_reliability.py checks recovery from it.
 """
 
 from __future__ import annotations
@@ -81,19 +84,21 @@ NO_INSTANCE = ("fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate")
 
 # What this FMU does not support, per its modelDescription.xml capability flags
 # (providesDirectionalDerivative, canInterpolateInputs, maxOutputDerivativeOrder = 0) and its
-# synchronous doStep (no pending status to query or cancel; FMI 2.0 defines no Integer status).
-# In a state the table allows they return fmi2Error with a "not supported" message.
+# synchronous doStep (no pending step to cancel). In a state the table allows they return
+# fmi2Error with a "not supported" message.
 UNSUPPORTED = frozenset(
     {
         "fmi2GetDirectionalDerivative",
         "fmi2SetRealInputDerivatives",
         "fmi2GetRealOutputDerivatives",
         "fmi2CancelStep",
-        "fmi2GetStatus",
-        "fmi2GetIntegerStatus",
-        "fmi2GetStringStatus",
     }
 )
+
+# Status queries whose kind the slave cannot answer (§2.1.3: "fmi2Discard is returned"): the
+# probes ask fmi2GetStatus(fmi2DoStepStatus) and fmi2GetStringStatus(fmi2PendingStatus) of a
+# synchronous FMU, and fmi2GetIntegerStatus, for which FMI 2.0 defines no kind at all.
+DISCARDED = frozenset({"fmi2GetStatus", "fmi2GetIntegerStatus", "fmi2GetStringStatus"})
 
 # The state a successful call leads to (FMI 2.0 §4.2.4 transitions); absent: unchanged.
 NEXT_STATE = {
@@ -130,10 +135,13 @@ def expected(function: str, state: str) -> tuple[int, str]:
     """(status, reason) this project's FMUs must answer for a valid call in ``state``.
 
     reason: "ok", "sequence" (refused by the state machine: fmi2Error and an "illegal call
-    sequence" message) or "unsupported" (fmi2Error, "not supported").
+    sequence" message), "unsupported" (fmi2Error, "not supported") or "discard" (fmi2Discard, a
+    status kind the slave cannot answer).
     """
     if not allowed(function, state):
         return 3, "sequence"
     if function in UNSUPPORTED:
         return 3, "unsupported"
+    if function in DISCARDED:
+        return 2, "discard"
     return 0, "ok"

@@ -1,0 +1,341 @@
+//! The registry of live instances: what an `fmi2Component` handle names, checked without ever
+//! reading memory behind a caller's pointer.
+//!
+//! A handle is an opaque token, not an address: `generation << 24 | slot index`. The slot holds
+//! the instance behind a mutex together with the token it was created under, so
+//! - a stale handle (its instance freed, the slot perhaps reused) carries an older generation and
+//!   is refused, however many instances came since;
+//! - a handle of another FMU library loaded in the same process (even one with the same GUID)
+//!   is refused, because each library's generations start at its own random 39-bit base and its
+//!   instances have another type (the probability that a foreign token matches a live one is
+//!   below 2⁻³⁹ per call);
+//! - a call on an instance that is already inside a call, from another thread or re-entered from
+//!   the host's logger callback, finds the mutex taken and is refused ([`Busy`]) instead of
+//!   racing;
+//! - fmi2FreeInstance on a busy instance is deferred: the call in progress frees it when it
+//!   returns, so the memory it is using stays valid and no instance is freed twice.
+//!
+//! Lookups take no lock but the instance's own. The slots are one static array (zero-initialized,
+//! so only the pages of slots in use are ever touched) and the free list is threaded through
+//! them: the registry allocates nothing itself, so a host that unloads the library leaks nothing
+//! of ours. At most [`CAPACITY`] instances live at once; one more is refused by name.
+
+use std::any::Any;
+use std::cell::Cell;
+use std::hash::{BuildHasher, Hasher};
+use std::sync::atomic::{fence, AtomicU32, AtomicU64, Ordering};
+use std::sync::{Mutex, MutexGuard, TryLockError};
+
+use super::logging::Logger;
+
+const INDEX_BITS: u32 = 24;
+const INDEX_MASK: u64 = (1 << INDEX_BITS) - 1;
+/// Generations use bits 24..63, so a token is never negative as a signed 64-bit value.
+const GENERATION_MASK: u64 = (1 << 39) - 1;
+/// Live instances at once per library.
+pub const CAPACITY: usize = 1 << 16;
+const NO_SLOT: u32 = u32::MAX;
+
+/// What a slot holds while an instance lives in it: the token and the type-erased instance.
+struct Occupant {
+    token: u64,
+    instance: Box<dyn Any + Send>,
+}
+
+struct Slot {
+    occupant: Mutex<Option<Occupant>>,
+    /// The token of the live occupant (0 when empty): answers "stale or busy?" without the lock.
+    token: AtomicU64,
+    /// The token whose free was requested while its instance was busy.
+    free_requested: AtomicU64,
+    /// The thread inside the occupant's call, for the refusal's message.
+    owner: AtomicU64,
+    /// How many occupants this slot has had (the generation is this library's base plus it).
+    uses: AtomicU64,
+    /// The next free slot while this one is free (guarded by the [`ALLOCATION`] mutex).
+    next_free: AtomicU32,
+    /// A copy of the occupant's logger, for refusals while the occupant is busy.
+    reporter: Mutex<Option<(u64, Logger)>>,
+}
+
+impl Slot {
+    const fn new() -> Self {
+        Slot {
+            occupant: Mutex::new(None),
+            token: AtomicU64::new(0),
+            free_requested: AtomicU64::new(0),
+            owner: AtomicU64::new(0),
+            uses: AtomicU64::new(0),
+            next_free: AtomicU32::new(NO_SLOT),
+            reporter: Mutex::new(None),
+        }
+    }
+}
+
+static SLOTS: [Slot; CAPACITY] = [const { Slot::new() }; CAPACITY];
+
+/// Slots handed out so far, the head of the free list threaded through `Slot::next_free`, and
+/// the number of live instances.
+struct Allocation {
+    next: usize,
+    free_head: u32,
+    live: usize,
+}
+
+static ALLOCATION: Mutex<Allocation> = Mutex::new(Allocation {
+    next: 0,
+    free_head: NO_SLOT,
+    live: 0,
+});
+
+/// This library's random generation base (see the module docs).
+fn generation_base() -> u64 {
+    static BASE: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *BASE.get_or_init(|| {
+        // RandomState is seeded from the OS's randomness; the address adds this mapping.
+        let mut h = std::collections::hash_map::RandomState::new().build_hasher();
+        h.write_usize(&BASE as *const _ as usize);
+        h.finish() & GENERATION_MASK
+    })
+}
+
+fn slot(index: usize) -> Option<&'static Slot> {
+    SLOTS.get(index)
+}
+
+fn lock(slot: &Slot) -> MutexGuard<'_, Option<Occupant>> {
+    // A panic is always caught inside the locked region, so poison only means "a call failed".
+    slot.occupant.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// An id per thread, for "in use by another thread" against "re-entered on this thread".
+fn thread_id() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    thread_local!(static ID: Cell<u64> = const { Cell::new(0) });
+    ID.with(|id| {
+        if id.get() == 0 {
+            id.set(NEXT.fetch_add(1, Ordering::Relaxed));
+        }
+        id.get()
+    })
+}
+
+/// Why a handle was refused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Refusal {
+    /// NULL, never handed out by this library, freed, or of another model.
+    Unknown,
+    /// Inside another call: from another thread, or re-entered from the logger callback.
+    Busy { same_thread: bool },
+}
+
+impl Refusal {
+    pub fn describe(self, function: &str) -> String {
+        match self {
+            Refusal::Unknown => format!(
+                "{function}: the instance handle is not a live instance of this FMU (NULL, freed, or another FMU's); call refused"
+            ),
+            Refusal::Busy { same_thread: true } => format!(
+                "{function}: the instance is busy in another call on this thread (re-entered from the logger callback); call refused"
+            ),
+            Refusal::Busy { same_thread: false } => {
+                format!("{function}: the instance is in use by another thread; call refused")
+            }
+        }
+    }
+}
+
+/// Registers a new instance with a copy of its logger (for [`report`]) and returns its handle
+/// (never 0).
+pub fn insert<T: Any + Send>(instance: T, reporter: Logger) -> Result<u64, String> {
+    let index = {
+        let mut a = ALLOCATION.lock().unwrap_or_else(|e| e.into_inner());
+        let i = if a.free_head != NO_SLOT {
+            let i = a.free_head as usize;
+            a.free_head = SLOTS[i].next_free.load(Ordering::Relaxed);
+            i
+        } else if a.next < CAPACITY {
+            a.next += 1;
+            a.next - 1
+        } else {
+            return Err(format!(
+                "{CAPACITY} instances of this FMU are alive already; free one first"
+            ));
+        };
+        a.live += 1;
+        i
+    };
+    let slot = &SLOTS[index];
+    let base = generation_base();
+    let mut generation = 0;
+    while generation == 0 {
+        generation = base.wrapping_add(slot.uses.fetch_add(1, Ordering::Relaxed)) & GENERATION_MASK;
+    }
+    let token = (generation << INDEX_BITS) | index as u64;
+    *lock(slot) = Some(Occupant {
+        token,
+        instance: Box::new(instance),
+    });
+    *slot.reporter.lock().unwrap_or_else(|e| e.into_inner()) = Some((token, reporter));
+    slot.token.store(token, Ordering::Release);
+    Ok(token)
+}
+
+/// A live, idle instance of type `T` locked for one call: the only way to reach an instance.
+pub struct Access<'a, T> {
+    slot: &'static Slot,
+    token: u64,
+    guard: Option<MutexGuard<'a, Option<Occupant>>>,
+    _type: std::marker::PhantomData<T>,
+}
+
+impl<T: Any + Send> Access<'_, T> {
+    pub fn get(&mut self) -> &mut T {
+        let occupant = self
+            .guard
+            .as_mut()
+            .and_then(|g| g.as_mut())
+            .expect("an Access always holds its occupant");
+        occupant
+            .instance
+            .downcast_mut::<T>()
+            .expect("an Access is created only for the occupant's type")
+    }
+}
+
+impl<T> Drop for Access<'_, T> {
+    fn drop(&mut self) {
+        self.slot.owner.store(0, Ordering::Relaxed);
+        drop(self.guard.take());
+        // A free requested during the call is carried out now (see `free`). The fence pairs with
+        // the one in `free`: either this load sees the request, or `free`'s second try_lock sees
+        // the mutex unlocked (a store-buffering pattern, which only SeqCst fences rule out).
+        fence(Ordering::SeqCst);
+        if self.slot.free_requested.load(Ordering::Relaxed) == self.token {
+            remove_if_idle(self.slot, self.token);
+        }
+    }
+}
+
+/// Locks the instance behind `token` for one call, or says why not.
+pub fn access<T: Any + Send>(token: u64) -> Result<Access<'static, T>, Refusal> {
+    let slot = slot((token & INDEX_MASK) as usize).ok_or(Refusal::Unknown)?;
+    if token == 0 || slot.token.load(Ordering::Acquire) != token {
+        return Err(Refusal::Unknown);
+    }
+    let guard = match slot.occupant.try_lock() {
+        Ok(g) => g,
+        Err(TryLockError::Poisoned(e)) => e.into_inner(),
+        Err(TryLockError::WouldBlock) => {
+            let same_thread = slot.owner.load(Ordering::Relaxed) == thread_id();
+            return Err(Refusal::Busy { same_thread });
+        }
+    };
+    match guard.as_ref() {
+        Some(o) if o.token == token && o.instance.is::<T>() => {}
+        _ => return Err(Refusal::Unknown),
+    }
+    slot.owner.store(thread_id(), Ordering::Relaxed);
+    Ok(Access {
+        slot,
+        token,
+        guard: Some(guard),
+        _type: std::marker::PhantomData,
+    })
+}
+
+/// What [`free`] did.
+#[derive(Debug, PartialEq, Eq)]
+pub enum Freed<T> {
+    /// The instance, now unregistered; the caller drops it.
+    Now(Box<T>),
+    /// The instance is busy: the call in progress frees it when it returns.
+    Deferred,
+}
+
+/// Unregisters the instance behind `token` (of type `T`), or defers that while it is busy.
+pub fn free<T: Any + Send>(token: u64) -> Result<Freed<T>, Refusal> {
+    let slot = slot((token & INDEX_MASK) as usize).ok_or(Refusal::Unknown)?;
+    if token == 0 || slot.token.load(Ordering::Acquire) != token {
+        return Err(Refusal::Unknown);
+    }
+    match slot.occupant.try_lock() {
+        Ok(mut guard) => take_occupant(slot, &mut guard, token),
+        Err(TryLockError::Poisoned(e)) => take_occupant(slot, &mut e.into_inner(), token),
+        Err(TryLockError::WouldBlock) => {
+            slot.free_requested.store(token, Ordering::Relaxed);
+            fence(Ordering::SeqCst);
+            // The call may have ended between the failed lock and the request: then nobody
+            // else will see the request, so try once more.
+            match slot.occupant.try_lock() {
+                Ok(mut guard) => take_occupant(slot, &mut guard, token),
+                Err(TryLockError::Poisoned(e)) => take_occupant(slot, &mut e.into_inner(), token),
+                Err(TryLockError::WouldBlock) => Ok(Freed::Deferred),
+            }
+        }
+    }
+}
+
+fn take_occupant<T: Any + Send>(
+    slot: &'static Slot,
+    guard: &mut MutexGuard<'_, Option<Occupant>>,
+    token: u64,
+) -> Result<Freed<T>, Refusal> {
+    match guard.as_ref() {
+        Some(o) if o.token == token && o.instance.is::<T>() => {}
+        // Freed meanwhile by the call that held it (a deferred free), or another model's.
+        _ => return Err(Refusal::Unknown),
+    }
+    let occupant = guard.take().ok_or(Refusal::Unknown)?;
+    release_slot(slot, token);
+    occupant
+        .instance
+        .downcast::<T>()
+        .map(Freed::Now)
+        .map_err(|_| Refusal::Unknown)
+}
+
+/// The deferred free, by the call that held the instance: type-erased, it just drops it.
+fn remove_if_idle(slot: &'static Slot, token: u64) {
+    let Ok(mut guard) = slot.occupant.try_lock() else {
+        return; // another call got in first; its own exit will see the request
+    };
+    if guard.as_ref().is_some_and(|o| o.token == token) {
+        let occupant = guard.take();
+        release_slot(slot, token);
+        drop(guard);
+        drop(occupant);
+    }
+}
+
+fn release_slot(slot: &'static Slot, token: u64) {
+    slot.token.store(0, Ordering::Release);
+    *slot.reporter.lock().unwrap_or_else(|e| e.into_inner()) = None;
+    let _ = slot
+        .free_requested
+        .compare_exchange(token, 0, Ordering::AcqRel, Ordering::Relaxed);
+    let index = (token & INDEX_MASK) as usize;
+    let mut a = ALLOCATION.lock().unwrap_or_else(|e| e.into_inner());
+    slot.next_free.store(a.free_head, Ordering::Relaxed);
+    a.free_head = index as u32;
+    a.live -= 1;
+}
+
+/// Tells the host of the live instance behind `token` something while the instance itself may
+/// be busy: through the copy of its logger (cloned out first, so a logger that calls back into
+/// the FMU finds no lock of ours held). Unknown tokens have no host to tell.
+pub fn report(token: u64, say: impl FnOnce(&Logger)) {
+    let Some(slot) = slot((token & INDEX_MASK) as usize) else {
+        return;
+    };
+    let logger = match &*slot.reporter.lock().unwrap_or_else(|e| e.into_inner()) {
+        Some((t, log)) if *t == token => log.clone(),
+        _ => return,
+    };
+    say(&logger);
+}
+
+/// Number of live instances (tests and diagnostics).
+pub fn live() -> usize {
+    ALLOCATION.lock().unwrap_or_else(|e| e.into_inner()).live
+}
