@@ -492,35 +492,25 @@ pub unsafe fn deserialize<M: FmuModel>(
     })
 }
 
-/// # Safety
-/// `c` NULL or a live instance of `M`.
-pub unsafe fn unsupported<M: FmuModel>(
+/// A function or a status kind this FMU does not provide, after the call-order check: fmi2Error
+/// for a function it does not support (its capability flags say so), fmi2Discard for a status
+/// kind it cannot answer (§2.1.3).
+pub fn not_provided<M: FmuModel>(
     c: fmi2Component,
     function: &'static str,
     call: super::state_machine::Call,
+    kind: Kind,
     why: &'static str,
 ) -> fmi2Status {
     with_instance::<M>(c, function, |inst| {
         inst.require(call, function)?;
-        Err(format!("{function}: not supported ({why})").into())
-    })
-}
-
-/// A status kind this FMU cannot answer: fmi2Discard (§2.1.3), after the call-order check.
-///
-/// # Safety
-/// `c` NULL or a live instance of `M`.
-pub unsafe fn status_unknown<M: FmuModel>(
-    c: fmi2Component,
-    function: &'static str,
-    call: super::state_machine::Call,
-    why: &'static str,
-) -> fmi2Status {
-    with_instance::<M>(c, function, |inst| {
-        inst.require(call, function)?;
-        Err(Failure::discard(format!(
-            "{function}: this status kind cannot be answered ({why})"
-        )))
+        Err(Failure {
+            kind,
+            message: match kind {
+                Kind::Error => format!("{function}: not supported ({why})"),
+                Kind::Discard => format!("{function}: this status kind cannot be answered ({why})"),
+            },
+        })
     })
 }
 
@@ -788,10 +778,11 @@ macro_rules! export_fmu {
                 _dk: *const fmi2Real,
                 _du: *mut fmi2Real,
             ) -> fmi2Status {
-                abi::unsupported::<M>(
+                abi::not_provided::<M>(
                     c,
                     "fmi2GetDirectionalDerivative",
                     Call::GetDirectionalDerivative,
+                    $crate::fmi::Kind::Error,
                     "providesDirectionalDerivative=\"false\"",
                 )
             }
@@ -803,10 +794,11 @@ macro_rules! export_fmu {
                 _o: *const fmi2Integer,
                 _v: *const fmi2Real,
             ) -> fmi2Status {
-                abi::unsupported::<M>(
+                abi::not_provided::<M>(
                     c,
                     "fmi2SetRealInputDerivatives",
                     Call::SetRealInputDerivatives,
+                    $crate::fmi::Kind::Error,
                     "canInterpolateInputs=\"false\"",
                 )
             }
@@ -818,10 +810,11 @@ macro_rules! export_fmu {
                 _o: *const fmi2Integer,
                 _v: *mut fmi2Real,
             ) -> fmi2Status {
-                abi::unsupported::<M>(
+                abi::not_provided::<M>(
                     c,
                     "fmi2GetRealOutputDerivatives",
                     Call::GetRealOutputDerivatives,
+                    $crate::fmi::Kind::Error,
                     "maxOutputDerivativeOrder=\"0\"",
                 )
             }
@@ -836,10 +829,11 @@ macro_rules! export_fmu {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-                abi::unsupported::<M>(
+                abi::not_provided::<M>(
                     c,
                     "fmi2CancelStep",
                     Call::CancelStep,
+                    $crate::fmi::Kind::Error,
                     "doStep is synchronous",
                 )
             }
@@ -849,10 +843,11 @@ macro_rules! export_fmu {
                 _k: fmi2StatusKind,
                 _v: *mut fmi2Status,
             ) -> fmi2Status {
-                abi::status_unknown::<M>(
+                abi::not_provided::<M>(
                     c,
                     "fmi2GetStatus",
                     Call::GetStatus,
+                    $crate::fmi::Kind::Discard,
                     "no asynchronous step is ever pending",
                 )
             }
@@ -878,10 +873,11 @@ macro_rules! export_fmu {
                 _k: fmi2StatusKind,
                 _v: *mut fmi2Integer,
             ) -> fmi2Status {
-                abi::status_unknown::<M>(
+                abi::not_provided::<M>(
                     c,
                     "fmi2GetIntegerStatus",
                     Call::GetStatus,
+                    $crate::fmi::Kind::Discard,
                     "FMI 2.0 defines no Integer status",
                 )
             }
@@ -907,10 +903,11 @@ macro_rules! export_fmu {
                 _k: fmi2StatusKind,
                 _v: *mut fmi2String,
             ) -> fmi2Status {
-                abi::status_unknown::<M>(
+                abi::not_provided::<M>(
                     c,
                     "fmi2GetStringStatus",
                     Call::GetStatus,
+                    $crate::fmi::Kind::Discard,
                     "no asynchronous step is ever pending",
                 )
             }

@@ -49,7 +49,7 @@ def run_plant(inst, names, n, u):
     rows = []
     for k in range(n):
         assert inst.set_reals(dict(zip(("u[1]", "u[2]", "u[3]"), u(k)))) == OK
-        assert inst.call("fmi2DoStep", k * H, H, 1) == OK, errors(inst.log)[-1:]
+        assert inst.call("fmi2DoStep", k * H, H, 1) in (OK, WARNING), errors(inst.log)[-1:]
         rows.append(inst.get_reals(names)[1])
     return rows
 
@@ -99,7 +99,11 @@ def test_load_pressure_at_the_supply_pressure_is_reported_once_per_excursion(pla
     for k in range(20_000):
         u2 = -10.0 if math.sin(2 * math.pi * 2 * k * H) >= 0 else 10.0
         assert inst.set_reals({"u[2]": u2}) == OK
-        assert inst.call("fmi2DoStep", k * H, H, 1) == OK, errors(inst.log)[-1:]
+        logged = len(inst.log)
+        status = inst.call("fmi2DoStep", k * H, H, 1)
+        warned = any(r.status == WARNING for r in inst.log[logged:])
+        # fmi2Warning exactly for the steps that raised a warning (the clamp engaging).
+        assert status == (WARNING if warned else OK), errors(inst.log)[-1:]
         assert all_finite(inst, names), k
         status, now = inst.get_booleans(flags)
         assert status == OK
@@ -127,7 +131,7 @@ def test_an_integrator_step_far_too_large_fails_the_step_instead_of_emitting_nan
     for _ in range(200):
         inst.set_reals({"u[1]": 10.0, "u[2]": 10.0, "u[3]": 10.0})
         status = inst.call("fmi2DoStep", t, 0.05, 1)
-        if status != OK:
+        if status not in (OK, WARNING):
             break
         ok_steps += 1
         t += 0.05
