@@ -8,7 +8,8 @@ use super::{parameter, set_parameter};
 use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
 use crate::plant::{
-    equilibrium, motor_acceleration_and_link_torque, JointLimits, Plant, PlantParams,
+    equilibrium, motor_acceleration_and_link_torque, substep_budget, JointLimits, Plant,
+    PlantParams, StepControl,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -27,6 +28,11 @@ use vars::{Boolean, Io, Outputs, Real};
 const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::THETA0_LEN == 3);
 const _: () = assert!(vars::LIMITEXCURSION_LEN == 3 && vars::PRESSURESATURATED_LEN == 3);
 
+/// The smallest fmi2SetupExperiment tolerance accepted: below it the embedded error estimate
+/// compares differences at the level of the arithmetic's rounding (measured in the README's
+/// tolerance table).
+pub const MIN_TOLERANCE: f64 = 1e-12;
+
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct HydraulicManipulator {
     /// Parameters and state; its valve commands u are the `Io` block's input, copied in for
@@ -38,6 +44,8 @@ pub struct HydraulicManipulator {
     theta0: [f64; 3],
     /// Largest RK4 sub-step, s.
     max_step: f64,
+    /// fmi2SetupExperiment's relative tolerance (None: [`StepControl::DEFAULT_TOLERANCE`]).
+    tolerance: Option<f64>,
     limit_excursion: [bool; 3],
     pressure_saturated: [bool; 3],
 }
@@ -109,6 +117,7 @@ impl FmuModel for HydraulicManipulator {
             io: Io::default(),
             theta0: [0.0; 3],
             max_step: 1e-4,
+            tolerance: None,
             limit_excursion: [false; 3],
             pressure_saturated: [false; 3],
         }
@@ -182,12 +191,24 @@ impl FmuModel for HydraulicManipulator {
         Ok(())
     }
 
+    fn set_tolerance(&mut self, tolerance: Option<f64>) -> Result<(), String> {
+        if let Some(t) = tolerance {
+            if t < MIN_TOLERANCE {
+                return Err(format!(
+                    "tolerance = {t:e} is below {MIN_TOLERANCE:e}, what the plant's RK4 error estimate can verify in double precision"
+                ));
+            }
+        }
+        self.tolerance = tolerance;
+        Ok(())
+    }
+
     fn check_step(&self, h: f64) -> Result<(), Failure> {
-        // ceil(h / max_step) > 1e8 exactly when h / max_step > 1e8: no ceil on the per-step path,
-        // and no division either when h ≤ max_step (the usual step).
-        if h > self.max_step && h / self.max_step > 1e8 {
+        // No division when h ≤ max_step (the usual step).
+        let budget = substep_budget(h);
+        if h > self.max_step && h / self.max_step > budget as f64 {
             return Err(Failure::discard(format!(
-                "communicationStepSize = {h} would take {:e} RK4 sub-steps of integrator.max_step = {}; refusing rather than hanging",
+                "communicationStepSize = {h} would take {:e} RK4 sub-steps of integrator.max_step = {}, beyond the per-call work bound of {budget} sub-steps for this h; take shorter steps",
                 (h / self.max_step).ceil(),
                 self.max_step
             )));
@@ -198,25 +219,55 @@ impl FmuModel for HydraulicManipulator {
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), Failure> {
         self.plant.u = Vector3::from(self.io.u());
         let alpha_m = Vector3::from(self.io.alpha_m());
+        let control = StepControl::new(self.max_step, self.tolerance);
         let (report, alpha_m, tau) = self
             .plant
-            .step_with_outputs(h, self.max_step, Some(alpha_m))
+            .step_with_outputs(h, &control, Some(alpha_m))
             .map_err(|e| {
-                format!(
+                let message = format!(
                     "{e}: the state stays at t = {time} (theta_m = {:?}); inputs u = {:?} V",
                     self.plant.state.theta_m.as_slice(),
                     self.plant.u.as_slice()
-                )
+                );
+                if e.is_declined() {
+                    Failure::discard(message)
+                } else {
+                    Failure::error(message)
+                }
             })?;
         self.publish(alpha_m, tau);
         self.report_edges(time + h, report.pressure_saturated, log);
         Ok(())
     }
 
+    fn rederive(&mut self) -> Result<(), String> {
+        // Everything held that follows from the state: the outputs, and the flags (the clamp's
+        // with the command of the last step, which the plant holds).
+        let (alpha_m, tau) =
+            motor_acceleration_and_link_torque(&self.plant.params, &self.plant.state);
+        if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
+            return Err("the state's motor accelerations or link torques are not finite".into());
+        }
+        self.publish(alpha_m, tau);
+        self.limit_excursion = self.plant.excursion(&JointLimits::TABLE_1);
+        self.pressure_saturated = self.plant.pressure_saturated();
+        Ok(())
+    }
+
     fn validate(&self) -> Result<(), String> {
         // The inputs were range-checked by the layer; the held outputs must be finite too.
-        if !(self.plant.state.is_finite() && self.io.as_slice().iter().all(|v| v.is_finite())) {
+        let finite = self.plant.state.is_finite()
+            && self.plant.u.iter().all(|v| v.is_finite())
+            && self.io.as_slice().iter().all(|v| v.is_finite());
+        if !finite {
             return Err("the state is not finite".into());
+        }
+        if let Some(t) = self.tolerance {
+            if !(t.is_finite() && t >= MIN_TOLERANCE) {
+                return Err(format!(
+                    "the tolerance {t} is not a finite value >= {MIN_TOLERANCE:e}"
+                ));
+            }
         }
         Ok(())
     }

@@ -86,6 +86,11 @@ pub struct ArmCoefficients {
 }
 
 impl ArmCoefficients {
+    /// g0 (|a| + 2 |b|): a bound on the row sums of ∂g/∂θ (§2), the gravity torque per radian.
+    pub fn gravity_stiffness_bound(&self) -> f64 {
+        self.g0a.abs() + 2.0 * self.g0b.abs()
+    }
+
     /// The constants for `p` carrying `payload` (kg) at the wrist.
     pub fn new(p: &ArmParams, payload: f64) -> Self {
         let mp = payload;

@@ -36,6 +36,44 @@ impl Dynamics {
         }
     }
 
+    /// The actuator parameters of this right-hand side.
+    pub(crate) fn actuator(&self) -> &ActuatorParams {
+        &self.actuator
+    }
+
+    /// 4βe/Vt.
+    pub(crate) fn four_beta_over_vt(&self) -> f64 {
+        self.four_beta_over_vt
+    }
+
+    /// Cd w / √ρ.
+    pub(crate) fn orifice(&self) -> f64 {
+        self.orifice
+    }
+
+    /// The arm's pose-independent coefficients.
+    pub(crate) fn arm_coefficients(&self) -> &ArmCoefficients {
+        &self.arm
+    }
+
+    /// The time derivative with the link torque T, from one evaluation of the arm: what an
+    /// integrator evaluating the slope at each new state gets, and what the plant reports there.
+    pub fn derivatives_and_link_torque(
+        &self,
+        x: &PlantState,
+        u: &Vector3<f64>,
+    ) -> (PlantState, Vector3<f64>) {
+        let (alpha_m, tau) = self.motor_acceleration_and_link_torque(x);
+        (
+            PlantState {
+                theta_m: x.omega_m,
+                omega_m: alpha_m,
+                p_l: self.pressure_rate(x, u),
+            },
+            tau,
+        )
+    }
+
     /// θ̈m together with the arm terms it was computed from.
     fn acceleration_and_arm(&self, x: &PlantState) -> (Vector3<f64>, ArmDynamics) {
         let a = &self.actuator;

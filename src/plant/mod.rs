@@ -4,7 +4,8 @@
 //! - [`arm`]: §2 rigid-link dynamics M, c, g (and Ĝ, ∂g/∂θ, the Christoffel C).
 //! - [`actuator`]: §3 valve, flow gain and the third-order per-joint form.
 //! - [`state`], [`dynamics`]: §4 the 9-state integrated plant.
-//! - [`integrator`]: classical RK4 with equal sub-steps.
+//! - [`integrator`]: classical RK4 with equal sub-steps, and with an embedded error estimate.
+//! - [`stiffness`]: a bound on the plant's fastest rate against RK4's stability limit.
 
 pub mod actuator;
 pub mod arm;
@@ -14,6 +15,7 @@ pub mod linalg;
 pub mod param_names;
 pub mod params;
 pub mod state;
+pub mod stiffness;
 
 mod simulator;
 
@@ -26,7 +28,7 @@ pub use dynamics::{
     derivatives, equilibrium, link_torque, motor_acceleration, motor_acceleration_and_link_torque,
     pressure_rate, Dynamics,
 };
-pub use integrator::{integrate, rk4_step, substep_count};
+pub use integrator::{integrate, integrate_controlled, rk4_step, substep_count, ErrorControl};
 pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};
-pub use simulator::{Plant, PlantError, StepReport};
+pub use simulator::{substep_budget, Plant, PlantError, StepControl, StepReport};
 pub use state::PlantState;

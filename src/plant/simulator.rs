@@ -2,18 +2,98 @@
 
 use core::fmt;
 
-use nalgebra::Vector3;
+use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::actuator::{pressure_saturated, spool_displacement};
 use super::dynamics::{equilibrium, link_torque, motor_acceleration, Dynamics};
-use super::integrator::integrate_from;
+use super::integrator::{integrate_controlled, integrate_from, ControlFailure, ErrorControl};
 use super::params::{JointLimits, PlantParams};
 use super::state::PlantState;
+use super::stiffness::{StiffTerm, RK4_STABLE};
 
-/// More sub-steps than this in one call is treated as a caller error rather than a long hang
-/// (1e9 RK4 steps would take minutes; a 1e-4 s step at a 1e-4 s max_step needs one).
-const MAX_SUBSTEPS: f64 = 1e9;
+/// The per-call work bound: at most this many RK4 sub-step attempts (four right-hand-side
+/// evaluations each, accepted or rejected) per second of communication step h ...
+pub const SUBSTEPS_PER_SECOND: f64 = 1e8;
+/// ... but never fewer than this (a short step may need a few fine sub-steps) ...
+pub const MIN_SUBSTEP_BUDGET: usize = 1_000;
+/// ... and never more than this in one call, whatever h.
+pub const MAX_SUBSTEP_BUDGET: usize = 1_000_000;
+
+/// The sub-step attempts one step of length `h` may take:
+/// clamp(ceil(h · [`SUBSTEPS_PER_SECOND`]), [`MIN_SUBSTEP_BUDGET`], [`MAX_SUBSTEP_BUDGET`]).
+/// Sub-steps are then on average no shorter than 1e-8 s (for h ≥ 1e-5 s), and one call blocks
+/// for a bounded time.
+pub fn substep_budget(h: f64) -> usize {
+    let n = (h * SUBSTEPS_PER_SECOND).ceil();
+    if n.is_nan() || n <= MIN_SUBSTEP_BUDGET as f64 {
+        MIN_SUBSTEP_BUDGET
+    } else if n >= MAX_SUBSTEP_BUDGET as f64 {
+        MAX_SUBSTEP_BUDGET
+    } else {
+        n as usize
+    }
+}
+
+/// How a step is integrated: sub-steps no longer than `max_step`, each checked by the embedded
+/// error estimate against `tolerance` (relative, with the nominal scales of
+/// [`StepControl::nominal`] as the absolute floor), refined where it fails.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepControl {
+    /// Longest sub-step, s.
+    pub max_step: f64,
+    /// Relative tolerance (fmi2SetupExperiment's, or [`StepControl::DEFAULT_TOLERANCE`]).
+    pub tolerance: f64,
+}
+
+impl StepControl {
+    /// The tolerance when the master gives none: the accuracy the plant promises by default.
+    pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+    /// The tolerance holds per this much simulated time, s ([`ErrorControl::per_time`]).
+    pub const PER_TIME: f64 = 0.1;
+    /// The share of the tolerance one kink crossing may take ([`ErrorControl::kink_fraction`]).
+    pub const KINK_FRACTION: f64 = 0.01;
+
+    /// `max_step` with `tolerance`, or the default tolerance for `None`.
+    pub fn new(max_step: f64, tolerance: Option<f64>) -> Self {
+        Self {
+            max_step,
+            tolerance: tolerance.unwrap_or(Self::DEFAULT_TOLERANCE),
+        }
+    }
+
+    /// The nominal scale of each state for `params`, the floor of the relative tolerance:
+    /// 1/ng for θm and ωm (1 rad and 1 rad/s at the link), Ps for PL. A scale that is not
+    /// finite (absurd parameters) is taken as the largest finite number.
+    pub fn nominal(params: &PlantParams) -> [f64; 3] {
+        let sane = |v: f64| {
+            if v.is_finite() && v > 0.0 {
+                v
+            } else {
+                f64::MAX
+            }
+        };
+        let link = sane(1.0 / params.actuator.ng);
+        [link, link, sane(params.actuator.ps)]
+    }
+
+    fn error_control(&self, params: &PlantParams) -> ErrorControl<9> {
+        let rtol = self.tolerance;
+        let [angle, speed, pressure] = Self::nominal(params);
+        let mut atol = nalgebra::SVector::<f64, 9>::zeros();
+        for i in 0..3 {
+            atol[i] = rtol * angle;
+            atol[3 + i] = rtol * speed;
+            atol[6 + i] = rtol * pressure;
+        }
+        ErrorControl {
+            rtol,
+            atol,
+            per_time: Self::PER_TIME,
+            kink_fraction: Self::KINK_FRACTION,
+        }
+    }
+}
 
 /// What one [`Plant::step`] observed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,23 +101,51 @@ pub struct StepReport {
     /// Per joint, at the end of the step: the valve's square-root clamp is active
     /// (Ps − sgn(xv) PL ≤ 0, the load pressure has reached the supply on the open side).
     pub pressure_saturated: [bool; 3],
-    /// Number of RK4 sub-steps taken.
+    /// Number of accepted RK4 sub-steps.
     pub substeps: usize,
+    /// Number of sub-steps the error estimate rejected (and took again, shorter).
+    pub rejected: usize,
 }
 
 /// Why a step was refused or failed. The plant's state is unchanged in every case.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PlantError {
-    /// h is negative or non-finite, max_step is not positive and finite, or h / max_step is
-    /// absurdly large.
+    /// h is negative or non-finite, max_step or the tolerance is not positive and finite.
     InvalidStep {
         /// The requested communication step.
         h: f64,
         /// The requested maximum sub-step.
         max_step: f64,
     },
+    /// ceil(h / max_step) sub-steps exceed the per-call work bound [`substep_budget`].
+    TooManySubsteps {
+        h: f64,
+        max_step: f64,
+        budget: usize,
+    },
+    /// Stability or the tolerance needs sub-steps so short that the step would exceed the
+    /// per-call work bound: the sub-step length asked for, and the stiffness bound and its
+    /// dominant term at the state where the step stood.
+    TooMuchWork {
+        h: f64,
+        budget: usize,
+        dt: f64,
+        rate: f64,
+        stiffest: StiffTerm,
+    },
     /// The integration produced a non-finite state (NaN input, a failed solve, a blow-up).
     NonFinite,
+}
+
+impl PlantError {
+    /// The plant declined the step for the work it would take (a shorter step or other
+    /// parameters may succeed), as opposed to a caller error or a failed computation.
+    pub fn is_declined(&self) -> bool {
+        matches!(
+            self,
+            PlantError::TooManySubsteps { .. } | PlantError::TooMuchWork { .. }
+        )
+    }
 }
 
 impl fmt::Display for PlantError {
@@ -46,6 +154,25 @@ impl fmt::Display for PlantError {
             PlantError::InvalidStep { h, max_step } => {
                 write!(f, "invalid plant step: h = {h}, max_step = {max_step}")
             }
+            PlantError::TooManySubsteps {
+                h,
+                max_step,
+                budget,
+            } => write!(
+                f,
+                "h = {h} s would take {:e} RK4 sub-steps of integrator.max_step = {max_step} s, beyond the per-call work bound of {budget}",
+                (h / max_step).ceil()
+            ),
+            PlantError::TooMuchWork {
+                h,
+                budget,
+                dt,
+                rate,
+                stiffest,
+            } => write!(
+                f,
+                "the plant is too stiff for h = {h} s: RK4 needs sub-steps of about {dt:.3e} s here (stiffness bound {rate:.3e} /s, dominated by {stiffest}), more than the per-call work bound of {budget} sub-steps; the state is unchanged"
+            ),
             PlantError::NonFinite => write!(f, "plant state became non-finite"),
         }
     }
@@ -80,96 +207,213 @@ impl Plant {
         Self::new(params, equilibrium(&params, theta0))
     }
 
-    /// Advance by `h` seconds with `self.u` held, in equal RK4 sub-steps no longer than
-    /// `max_step` (up to a relative 1e-9). h = 0 is a no-op that still reports.
+    /// Advance by `h` seconds with `self.u` held, with the default tolerance and sub-steps no
+    /// longer than `max_step` ([`Plant::step_with_outputs`]). h = 0 is a no-op that still reports.
     ///
     /// On error the state is left as it was, so a caller can retry or stop cleanly.
     pub fn step(&mut self, h: f64, max_step: f64) -> Result<StepReport, PlantError> {
-        self.step_knowing(h, max_step, None)
+        self.step_with_outputs(h, &StepControl::new(max_step, None), None)
+            .map(|(report, _, _)| report)
     }
 
-    /// [`Plant::step`] when θ̈m at the current state is already known (an FMU holds it as an
-    /// output): the first RK4 slope then needs no arm evaluation. The result is the same bits.
-    pub fn step_knowing(
-        &mut self,
-        h: f64,
-        max_step: f64,
-        alpha_m: Option<Vector3<f64>>,
-    ) -> Result<StepReport, PlantError> {
-        let (next, report) = self.advance(&Dynamics::new(&self.params), h, max_step, alpha_m)?;
-        self.state = next;
-        Ok(report)
-    }
-
-    /// [`Plant::step_knowing`], also returning θ̈m and the link torque T at the new state (what
-    /// an FMU holds as outputs), from the same prepared [`Dynamics`]. Outputs that are not
-    /// finite (a state can stay finite while θ̈m overflows) fail the step like a non-finite
-    /// state: the plant is then left as it was.
-    pub fn step_with_outputs(
-        &mut self,
-        h: f64,
-        max_step: f64,
-        alpha_m: Option<Vector3<f64>>,
-    ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
-        let dynamics = Dynamics::new(&self.params);
-        let (next, report) = self.advance(&dynamics, h, max_step, alpha_m)?;
-        // Committed before the outputs are computed from `next` and taken back if they fail: the
-        // stores then drain while the arm is evaluated, and a caller reading the new state at
-        // once (an FMU publishing its outputs) does not wait on them.
-        let before = core::mem::replace(&mut self.state, next);
-        let (alpha_m, tau) = dynamics.motor_acceleration_and_link_torque(&next);
-        if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
-            self.state = before;
-            return Err(PlantError::NonFinite);
-        }
-        Ok((report, alpha_m, tau))
-    }
-
-    /// The step itself on the prepared right-hand side of `self.params`, without committing it:
-    /// the new state and its report.
-    fn advance(
-        &self,
-        dynamics: &Dynamics,
-        h: f64,
-        max_step: f64,
-        alpha_m: Option<Vector3<f64>>,
-    ) -> Result<(PlantState, StepReport), PlantError> {
+    /// Advance by `h` in n = ceil(h / max_step) equal RK4 sub-steps (up to a relative 1e-9)
+    /// with no error control: the bare fixed-grid integrator, for comparisons.
+    pub fn step_fixed(&mut self, h: f64, max_step: f64) -> Result<StepReport, PlantError> {
         let valid = h.is_finite()
             && h >= 0.0
             && max_step.is_finite()
             && max_step > 0.0
-            && (h <= max_step || h / max_step <= MAX_SUBSTEPS);
+            && (h <= max_step || h / max_step <= MAX_SUBSTEP_BUDGET as f64);
         if !valid {
             return Err(PlantError::InvalidStep { h, max_step });
         }
-        let (next, substeps) = if h == 0.0 {
-            (self.state, 0)
-        } else {
-            let u = self.u;
-            let f = |v: &nalgebra::SVector<f64, 9>| {
-                dynamics
-                    .derivatives(&PlantState::from_vector(v), &u)
-                    .to_vector()
-            };
-            let first_slope = alpha_m.map(|alpha_m| {
-                PlantState {
-                    theta_m: self.state.omega_m,
-                    omega_m: alpha_m,
-                    p_l: dynamics.pressure_rate(&self.state, &u),
-                }
+        let dynamics = Dynamics::new(&self.params);
+        let u = self.u;
+        let f = |v: &SVector<f64, 9>| {
+            dynamics
+                .derivatives(&PlantState::from_vector(v), &u)
                 .to_vector()
-            });
-            let (v, n) = integrate_from(f, &self.state.to_vector(), first_slope, h, max_step);
-            (PlantState::from_vector(&v), n)
         };
+        let (v, n) = if h == 0.0 {
+            (self.state.to_vector(), 0)
+        } else {
+            integrate_from(f, &self.state.to_vector(), None, h, max_step)
+        };
+        let next = PlantState::from_vector(&v);
         if !next.is_finite() {
+            return Err(PlantError::NonFinite);
+        }
+        self.state = next;
+        Ok(StepReport {
+            pressure_saturated: self.pressure_saturated(),
+            substeps: n,
+            rejected: 0,
+        })
+    }
+
+    /// Advance by `h` with `self.u` held as `control` says, also returning θ̈m and the link
+    /// torque T at the new state (what an FMU holds as outputs). `alpha_m`, when given, is θ̈m at
+    /// the current state (an FMU holds it as an output): the first RK4 slope then needs no arm
+    /// evaluation, and the result is the same bits.
+    ///
+    /// The sub-steps start on the grid of ceil(h / max_step) equal ones, refined first where
+    /// the stiffness bound ([`super::stiffness`]) puts that grid beyond RK4's stability limit,
+    /// then wherever the embedded error estimate fails the tolerance ([`integrate_controlled`]).
+    /// A step that cannot meet both within [`substep_budget`]`(h)` sub-step attempts is
+    /// declined ([`PlantError::is_declined`]). Outputs that are not finite (a state can stay
+    /// finite while T overflows) fail the step like a non-finite state. In every failure the
+    /// plant is left as it was.
+    pub fn step_with_outputs(
+        &mut self,
+        h: f64,
+        control: &StepControl,
+        alpha_m: Option<Vector3<f64>>,
+    ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+        let dynamics = Dynamics::new(&self.params);
+        let (next, report, alpha_m, tau) = self.advance(&dynamics, h, control, alpha_m)?;
+        self.state = next;
+        Ok((report, alpha_m, tau))
+    }
+
+    /// The step itself on the prepared right-hand side of `self.params`, without committing it:
+    /// the new state, its report, θ̈m and T there.
+    fn advance(
+        &self,
+        dynamics: &Dynamics,
+        h: f64,
+        control: &StepControl,
+        alpha_m: Option<Vector3<f64>>,
+    ) -> Result<(PlantState, StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+        let max_step = control.max_step;
+        let valid = h.is_finite()
+            && h >= 0.0
+            && max_step.is_finite()
+            && max_step > 0.0
+            && control.tolerance.is_finite()
+            && control.tolerance > 0.0;
+        if !valid {
+            return Err(PlantError::InvalidStep { h, max_step });
+        }
+        let u = self.u;
+        if h == 0.0 {
+            let (alpha_m, tau) = dynamics.motor_acceleration_and_link_torque(&self.state);
+            return self.finish(self.state, 0, 0, alpha_m, tau);
+        }
+        let budget = substep_budget(h);
+        // The grid of max_step: no division when h ≤ max_step (the usual co-simulation step).
+        let n_grid = if h <= max_step {
+            1
+        } else if h / max_step > budget as f64 {
+            return Err(PlantError::TooManySubsteps {
+                h,
+                max_step,
+                budget,
+            });
+        } else {
+            super::integrator::substep_count(h, max_step)
+        };
+        // Refine the grid where it is beyond RK4's stability limit (module doc of `stiffness`).
+        let stiffness = dynamics.stiffness(&self.state, &u);
+        let rate = stiffness.rate();
+        let n0 = if h * rate <= RK4_STABLE * n_grid as f64 {
+            n_grid
+        } else {
+            let n = (h * rate / RK4_STABLE).ceil();
+            if n.is_nan() || n > budget as f64 {
+                return Err(PlantError::TooMuchWork {
+                    h,
+                    budget,
+                    dt: RK4_STABLE / rate,
+                    rate,
+                    stiffest: stiffness.dominant(),
+                });
+            }
+            n as usize
+        };
+        let f = |v: &SVector<f64, 9>| {
+            dynamics
+                .derivatives(&PlantState::from_vector(v), &u)
+                .to_vector()
+        };
+        let fsal = |v: &SVector<f64, 9>| {
+            let x = PlantState::from_vector(v);
+            let (slope, tau) = dynamics.derivatives_and_link_torque(&x, &u);
+            (slope.to_vector(), (slope.omega_m, tau))
+        };
+        // The valve clamp's kink: a joint's pressure margin Ps − sgn(xv) PL changes sign.
+        let a = &self.params.actuator;
+        let sides = u.map(|u| spool_displacement(a, u) >= 0.0);
+        let kink = |y: &SVector<f64, 9>, next: &SVector<f64, 9>| {
+            (0..3).fold(0u64, |mask, i| {
+                let margin = |p: f64| if sides[i] { a.ps - p } else { a.ps + p };
+                let crossed = (margin(y[6 + i]) > 0.0) != (margin(next[6 + i]) > 0.0);
+                mask | (u64::from(crossed) << (6 + i))
+            })
+        };
+        let first_slope = match alpha_m {
+            Some(alpha_m) => PlantState {
+                theta_m: self.state.omega_m,
+                omega_m: alpha_m,
+                p_l: dynamics.pressure_rate(&self.state, &u),
+            }
+            .to_vector(),
+            None => f(&self.state.to_vector()),
+        };
+        let run = integrate_controlled(
+            f,
+            fsal,
+            kink,
+            &self.state.to_vector(),
+            first_slope,
+            h,
+            n0,
+            &control.error_control(&self.params),
+            budget,
+        );
+        match run {
+            Ok(done) => {
+                let (alpha_m, tau) = done.at_end;
+                self.finish(
+                    PlantState::from_vector(&done.y),
+                    done.substeps,
+                    done.rejected,
+                    alpha_m,
+                    tau,
+                )
+            }
+            Err(ControlFailure::NonFinite) => Err(PlantError::NonFinite),
+            Err(ControlFailure::TooMuchWork { at, dt, .. }) => {
+                let there = dynamics.stiffness(&PlantState::from_vector(&at), &u);
+                Err(PlantError::TooMuchWork {
+                    h,
+                    budget,
+                    dt,
+                    rate: there.rate(),
+                    stiffest: there.dominant(),
+                })
+            }
+        }
+    }
+
+    /// The checked result of a step: a finite state and outputs, with the report for it.
+    fn finish(
+        &self,
+        next: PlantState,
+        substeps: usize,
+        rejected: usize,
+        alpha_m: Vector3<f64>,
+        tau: Vector3<f64>,
+    ) -> Result<(PlantState, StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+        let finite = next.is_finite() && alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite());
+        if !finite {
             return Err(PlantError::NonFinite);
         }
         let report = StepReport {
             pressure_saturated: self.pressure_saturated_at(&next),
             substeps,
+            rejected,
         };
-        Ok((next, report))
+        Ok((next, report, alpha_m, tau))
     }
 
     /// Per joint: the valve's square-root clamp is active at the current state and command.

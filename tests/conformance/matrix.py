@@ -40,9 +40,9 @@ PROFILES = {
         "out_real": "theta[1]",
         "in_real": "u[1]",
         "in_value": 0.25,
-        # integrator.max_step far too large for the stiff hydraulics: RK4 diverges, and a step
-        # whose result is not finite fails (the instance enters the error state).
-        "error_setup": {"integrator.max_step": 0.05, "payload": 10.0, "theta0[2]": -1.5708, "theta0[3]": 0.7854},
+        # A spool gain so large that a 10 V command's valve flow overflows: the step's
+        # right-hand side is not finite, the step fails (the instance enters the error state).
+        "error_setup": {"Kv": 1e300, "payload": 10.0, "theta0[2]": -1.5708, "theta0[3]": 0.7854},
         "error_inputs": {"u[1]": 10.0, "u[2]": 10.0, "u[3]": 10.0},
         "error_h": 0.05,
     },

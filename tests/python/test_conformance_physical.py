@@ -1,8 +1,8 @@
 """Conformance: physically bad input. Valve commands far beyond the limit, payloads beyond the
 range, a parameter set that drives load pressure to the supply pressure, an integrator step far
-too large for the stiff hydraulics, absurd measurements into the controller: the FMUs stay
-finite, report what happened, and fail a step with fmi2Error (in bounded time) rather than
-hang or emit NaN. Through the C ABI (tests/conformance/capi.py)."""
+too large for the stiff hydraulics (sub-stepped from the stiffness bound), absurd measurements
+into the controller: the FMUs stay finite, report what happened, and fail a step with fmi2Error
+(in bounded time) rather than hang or emit NaN. Through the C ABI (tests/conformance/capi.py)."""
 
 from __future__ import annotations
 
@@ -115,31 +115,33 @@ def test_load_pressure_at_the_supply_pressure_is_reported_once_per_excursion(pla
     inst.free()
 
 
-def test_an_integrator_step_far_too_large_fails_the_step_instead_of_emitting_nan(plant):
-    """integrator.max_step = 0.05 s is far beyond RK4's stability limit for the stiff
-    pressure dynamics: within a few steps doStep returns fmi2Error (never NaN with fmi2OK),
-    quickly, and the instance is then in the error state with finite (last good) outputs."""
+def test_an_integrator_step_far_too_large_is_sub_stepped_from_the_stiffness_bound(plant):
+    """integrator.max_step = 0.05 s is far beyond RK4's stability limit for the stiff pressure
+    dynamics (the fixed-step RK4 blew up to fmi2Error here, after returning non-physical values
+    with fmi2OK). The stiffness bound now refines the grid and the error estimate checks it: the
+    run matches one at the default max_step (1e-4 s, one sub-step per 1e-4 s) to 1e-6 of each
+    signal's largest magnitude, in bounded time."""
     names = real_outputs(plant)
-    inst = plant.instantiate("unstable")
-    inst.initialize({**LOADED, "integrator.max_step": 0.05})
-    t, ok_steps = 0.0, 0
-    started = time.perf_counter()
-    for _ in range(200):
-        inst.set_reals({"u[1]": 10.0, "u[2]": 10.0, "u[3]": 10.0})
-        status = inst.call("fmi2DoStep", t, 0.05, 1)
-        if status != OK:
-            break
-        ok_steps += 1
-        t += 0.05
-        assert all_finite(inst, names), "an OK step returned non-finite outputs"
-    assert status == ERROR
-    assert time.perf_counter() - started < 5.0
-    assert any("fmi2DoStep" in m and "non-finite" in m for m in errors(inst.log)), errors(inst.log)
-    assert all_finite(inst, names), "after the failed step the outputs must still be the last finite ones"
-    assert inst.call("fmi2DoStep", t, 0.05, 1) == ERROR  # error state: no more steps
-    print(f"fmi2Error after {ok_steps} accepted steps")
-    inst.free()
 
+    def run(max_step, h, n):
+        inst = plant.instantiate("large max_step")
+        inst.initialize({**LOADED, "integrator.max_step": max_step})
+        for k in range(n):
+            inst.set_reals({"u[1]": 10.0, "u[2]": 10.0, "u[3]": 10.0})
+            assert inst.call("fmi2DoStep", k * h, h, 1) == OK, errors(inst.log)
+            assert all_finite(inst, names), "an OK step returned non-finite outputs"
+        out = inst.get_reals(["theta_m[1]", "theta_m[2]", "theta_m[3]", "omega_m[1]", "omega_m[2]", "omega_m[3]"])[1]
+        inst.free()
+        return out
+
+    started = time.perf_counter()
+    coarse = run(0.05, 0.05, 4)
+    assert time.perf_counter() - started < 5.0
+    fine = run(1e-4, 1e-4, 2000)
+    scale = max(abs(v) for v in fine)
+    worst = max(abs(a - b) for a, b in zip(coarse, fine)) / scale
+    print(f"max_step 0.05 vs 1e-4 over 0.2 s at 10 V: {worst:.2e} of the largest |theta_m|, |omega_m|")
+    assert worst <= 1e-6
 
 def test_absurd_measurements_make_the_controller_fail_the_step_not_emit_nan(controller):
     inst = controller.instantiate("absurd")

@@ -301,14 +301,21 @@ def test_do_step_past_the_stop_time(make_plant):
     other.step(0.01, 0.0)  # landing exactly on it is fine
 
 
+# A spool gain so large that the valve flow of a 10 V command overflows: the right-hand side
+# cannot be evaluated, so the step's computation fails (fmi2Error). (A sub-step too long for the
+# stiff hydraulics, the old recipe, is now sub-stepped from the stiffness bound instead.)
+OVERFLOWING = {**LOADED, "Kv": 1e300}
+
+
 def test_a_failed_step_enters_the_error_state(make_plant):
-    """RK4 with a 50 ms sub-step is unstable for this stiff plant: the state blows up, the step
-    fails with fmi2Error, and only inspection, reset, state restore and free remain."""
-    plant, messages = make_plant({**LOADED, "integrator.max_step": 0.05})
+    """A step whose right-hand side overflows fails with fmi2Error, and only inspection, reset,
+    state restore and free remain."""
+    plant, messages = make_plant(OVERFLOWING)
     state = plant.get_state()
     good = plant.get(*OUTPUTS)
     with pytest.raises(FMICallException):
         for k in range(200):
+            plant.set({"u[1]": 10.0, "u[2]": 10.0, "u[3]": 10.0})
             plant.step(0.05, k * 0.05)
     assert any("fmi2DoStep" in t for t in messages.texts(status=ERROR))
     t_fail = plant.time
@@ -318,6 +325,7 @@ def test_a_failed_step_enters_the_error_state(make_plant):
     # Restoring an FMU state brings it back to a steppable instance.
     plant.set_state(state)
     assert bits(plant.get(*OUTPUTS)) == bits(good)
+    plant.set({"u[1]": 0.0, "u[2]": 0.0, "u[3]": 0.0})
     plant.step(1e-4, 0.0)
     # So does fmi2Reset.
     plant.slave.reset()
