@@ -421,6 +421,28 @@ impl FmuModel for PismcController {
         Ok(())
     }
 
+    fn rederive(&mut self) -> Result<(), String> {
+        // A state past initialization carries a design: make it again from the parameters (the
+        // same computation as at exitInitializationMode, so the same bits) rather than trust the
+        // blob's, with the switching gains that follow from it. Before initialization there is
+        // none to check. The held outputs (u, σ, θd, e) are the last sample's, held over the
+        // step: they are state of a sampled-data controller, not derived data, and stay.
+        if self.design.is_none() {
+            return Ok(());
+        }
+        let design = self.design()?;
+        let cert = design.certificate;
+        self.gamma_effective = if self.gamma_from_certificate {
+            cert.gamma_min.map(|g| self.gamma_margin * g)
+        } else {
+            self.gamma
+        };
+        self.gamma_certified =
+            cert.beta_s < 1.0 && (0..3).all(|i| self.gamma_effective[i] > cert.gamma_min[i]);
+        self.design = Some(design);
+        Ok(())
+    }
+
     fn validate(&self) -> Result<(), String> {
         // The inputs were range-checked by the layer; the held outputs must be finite too.
         let finite = self
