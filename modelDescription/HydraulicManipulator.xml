@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HydraulicManipulator"
-  guid="{eb5c0f8e-e3d3-3bd5-09ad-2f03d4daff4d}"
+  guid="{cc4788ba-c12c-07e8-11e6-501d3cc177d4}"
   description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u)."
   author="hydro-pismc"
   version="0.1.0"
@@ -266,7 +266,7 @@
     <ScalarVariable name="u_max" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="Valve command limit u_max (> 0)">
       <Real unit="V" start="10.0"/>
     </ScalarVariable>
-    <ScalarVariable name="integrator.max_step" valueReference="150" causality="parameter" variability="fixed" initial="exact" description="Largest classical-RK4 sub-step; each doStep takes ceil(h/max_step) equal sub-steps and lands exactly on t+h">
+    <ScalarVariable name="integrator.max_step" valueReference="150" causality="parameter" variability="fixed" initial="exact" description="Largest classical-RK4 sub-step; each doStep starts from ceil(h/max_step) equal sub-steps, refined where a stiffness bound or the embedded error estimate (fmi2SetupExperiment tolerance, default 1e-6) requires, and lands exactly on t+h">
       <Real unit="s" start="0.0001"/>
     </ScalarVariable>
     <ScalarVariable name="limit_excursion[1]" valueReference="1" causality="output" variability="discrete" description="True while joint 1 is outside its Table 1 angle or speed limit (reported, never clamped)">

@@ -16,7 +16,7 @@ const H: f64 = 1e-4;
 const STEPS: usize = 2000;
 
 fn square(k: usize) -> f64 {
-    if (k / 500) % 2 == 0 {
+    if (k / 500).is_multiple_of(2) {
         10.0
     } else {
         -10.0

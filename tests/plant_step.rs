@@ -41,7 +41,6 @@ fn non_finite_results_leave_the_state_alone() {
         (1e-4, 0.0),
         (1e-4, -1.0),
         (1e-4, f64::INFINITY),
-        (1.0, 1e-12),
     ] {
         assert!(
             matches!(plant.step(h, m), Err(PlantError::InvalidStep { .. })),
@@ -49,6 +48,12 @@ fn non_finite_results_leave_the_state_alone() {
         );
         assert_eq!(plant.state, before);
     }
+    // 1e12 sub-steps: beyond the per-call work bound, declined before any work.
+    assert!(matches!(
+        plant.step(1.0, 1e-12),
+        Err(PlantError::TooManySubsteps { .. })
+    ));
+    assert_eq!(plant.state, before);
     plant.u = Vector3::zeros();
     let rep = plant.step(0.0, 1e-4).unwrap();
     assert_eq!(rep.substeps, 0);

@@ -10,7 +10,7 @@ use super::dynamics::{equilibrium, link_torque, motor_acceleration, Dynamics};
 use super::integrator::{integrate_controlled, integrate_from, ControlFailure, ErrorControl};
 use super::params::{JointLimits, PlantParams};
 use super::state::PlantState;
-use super::stiffness::{StiffTerm, RK4_STABLE};
+use super::stiffness::{StiffTerm, RK4_ACCURATE, RK4_STABLE};
 
 /// The per-call work bound: at most this many RK4 sub-step attempts (four right-hand-side
 /// evaluations each, accepted or rejected) per second of communication step h ...
@@ -49,8 +49,11 @@ pub struct StepControl {
 impl StepControl {
     /// The tolerance when the master gives none: the accuracy the plant promises by default.
     pub const DEFAULT_TOLERANCE: f64 = 1e-6;
-    /// The tolerance holds per this much simulated time, s ([`ErrorControl::per_time`]).
-    pub const PER_TIME: f64 = 0.1;
+    /// The tolerance holds per this much simulated time, s ([`ErrorControl::per_time`]): at the
+    /// default 1e-4 s sub-step the estimate may reach 1/30 of the tolerance. Chosen, by
+    /// measurement, as the strictest value at which the §5 plant under the sign law's ±10 V
+    /// chatter still passes every default sub-step (the numpy cross-check stays at rounding).
+    pub const PER_TIME: f64 = 0.003;
     /// The share of the tolerance one kink crossing may take ([`ErrorControl::kink_fraction`]).
     pub const KINK_FRACTION: f64 = 0.01;
 
@@ -312,24 +315,6 @@ impl Plant {
         } else {
             super::integrator::substep_count(h, max_step)
         };
-        // Refine the grid where it is beyond RK4's stability limit (module doc of `stiffness`).
-        let stiffness = dynamics.stiffness(&self.state, &u);
-        let rate = stiffness.rate();
-        let n0 = if h * rate <= RK4_STABLE * n_grid as f64 {
-            n_grid
-        } else {
-            let n = (h * rate / RK4_STABLE).ceil();
-            if n.is_nan() || n > budget as f64 {
-                return Err(PlantError::TooMuchWork {
-                    h,
-                    budget,
-                    dt: RK4_STABLE / rate,
-                    rate,
-                    stiffest: stiffness.dominant(),
-                });
-            }
-            n as usize
-        };
         let f = |v: &SVector<f64, 9>| {
             dynamics
                 .derivatives(&PlantState::from_vector(v), &u)
@@ -358,6 +343,35 @@ impl Plant {
             }
             .to_vector(),
             None => f(&self.state.to_vector()),
+        };
+        // A right-hand side that cannot be evaluated at the start is a failed computation,
+        // whatever the stiffness bound (which is then not finite either) would say.
+        if !first_slope.iter().all(|v| v.is_finite()) {
+            return Err(PlantError::NonFinite);
+        }
+        // Refine the grid where it is beyond RK4's stability limit (module doc of `stiffness`).
+        // and, for its oscillatory terms, beyond the phase accuracy of RK4_ACCURATE.
+        let stiffness = dynamics.stiffness(&self.state, &u);
+        let rate = stiffness.rate();
+        let oscillation = stiffness.oscillation();
+        let grid = n_grid as f64;
+        let n0 = if h * rate <= RK4_STABLE * grid && h * oscillation <= RK4_ACCURATE * grid {
+            n_grid
+        } else {
+            let n = (h * rate / RK4_STABLE)
+                .max(h * oscillation / RK4_ACCURATE)
+                .ceil()
+                .max(grid);
+            if n.is_nan() || n > budget as f64 {
+                return Err(PlantError::TooMuchWork {
+                    h,
+                    budget,
+                    dt: h / n,
+                    rate,
+                    stiffest: stiffness.dominant(),
+                });
+            }
+            n as usize
         };
         let run = integrate_controlled(
             f,

@@ -33,6 +33,12 @@ use super::state::PlantState;
 /// |h λ| below RK4's stability radius over the left half-plane (2.6157), with a margin.
 pub const RK4_STABLE: f64 = 2.5;
 
+/// Largest dt · (ωh + ωs) for accuracy: an undamped oscillation keeps RK4's phase error of about
+/// (dt ω)⁵ / 120 per sub-step, which the error estimate sees only as one small local error
+/// after another. At 0.05 that is 2.6e-9 of the mode's amplitude per sub-step. The §5 defaults
+/// give dt · (ωh + ωs) = 0.040 (0 kg) to 0.042 (10 kg) at the default 1e-4 s sub-step, inside it.
+pub const RK4_ACCURATE: f64 = 0.05;
+
 /// Smallest pressure margin, as a fraction of Ps, at which the valve term is evaluated.
 pub const MARGIN_FLOOR: f64 = 0.01;
 
@@ -87,6 +93,11 @@ impl Stiffness {
     /// The bound on |λ|: the sum of the terms.
     pub fn rate(&self) -> f64 {
         self.valve + self.leakage + self.hydraulic + self.damping + self.spring
+    }
+
+    /// The oscillatory part of the bound, ωh + ωs (held to [`RK4_ACCURATE`]).
+    pub fn oscillation(&self) -> f64 {
+        self.hydraulic + self.spring
     }
 
     /// The largest term.

@@ -14,7 +14,10 @@ worst state counts.
 Reference: the same FMU with fmi2SetupExperiment's tolerance 1e-9 and integrator.max_step 1e-6,
 itself checked against tolerance 1e-10 / max_step 1e-7 (distance below 1e-7). Where the stiff
 valve makes that reference too much work per call (the reference is then refused, correctly),
-the tightest tolerance among 1e-8 and 1e-7 that completes serves, and is named in the output.
+the first of tolerance 1e-8, 1e-7, 1e-7 in communication steps of 1e-6 s (the work bound then
+allows 100 times finer sub-steps) and 1e-6 in steps of 1e-6 s that completes serves, and is
+named in the output: for those the check is one of consistency (a tighter tolerance, or at
+least another sub-step grid), not against an independent solution.
 
 Before this work, the fixed-step RK4 returned fmi2OK for all of them with errors from 1e-4
 (defaults) to 1e2 (Vt = 1e-7), and blew up through several fmi2OK steps for beta_e, Kt and Bm.
@@ -83,7 +86,9 @@ def discards_logged(inst) -> None:
     inst.ok("fmi2SetDebugLogging", 1, 1, cats)
 
 
-def run(lib, params: dict, tolerance: float | None = None, max_step: float | None = None, steps: int = STEPS) -> Run:
+def run(lib, params: dict, tolerance: float | None = None, max_step: float | None = None, steps: int = STEPS, cut: int = 1) -> Run:
+    """The scenario; with ``cut`` > 1 each communication step is taken as ``cut`` doSteps with the
+    same input (the per-call work bound then allows ``cut`` times finer sub-steps)."""
     inst = lib.instantiate("accuracy")
     discards_logged(inst)
     inst.ok("fmi2SetupExperiment", 0 if tolerance is None else 1, tolerance or 0.0, 0.0, 0, 0.0)
@@ -99,12 +104,15 @@ def run(lib, params: dict, tolerance: float | None = None, max_step: float | Non
     started = time.perf_counter()
     for k in range(steps):
         inst.set_reals({"u[1]": square(k), "u[2]": square(k), "u[3]": square(k)})
-        before = inst.get_reals(STATES)[1]
-        status = inst.call("fmi2DoStep", k * H, H, 1)
+        for j in range(cut):
+            before = inst.get_reals(STATES)[1]
+            status = inst.call("fmi2DoStep", (k + j / cut) * H, H / cut, 1)
+            if status != OK:
+                message = inst.log[-1].text if inst.log else ""
+                # Nothing was published: the outputs are the last accepted step's, bit for bit.
+                assert inst.get_reals(STATES)[1] == before
+                break
         if status != OK:
-            message = inst.log[-1].text if inst.log else ""
-            # Nothing was published: the outputs are the last accepted step's, bit for bit.
-            assert inst.get_reals(STATES)[1] == before
             break
         rows.append(inst.get_reals(STATES)[1])
     seconds = time.perf_counter() - started
@@ -133,10 +141,11 @@ def reference(lib, params: dict) -> tuple[Run, str]:
             d = deviation(ref.rows, check.rows, params)
             assert d <= 1e-7, f"the reference is not converged: {d:.2e} from a tighter one"
             return ref, f"tolerance 1e-9 (checked: {d:.1e} from 1e-10)"
-    for tol in (1e-8, 1e-7):
-        ref = run(lib, params, tolerance=tol)
+    for tol, max_step, cut in ((1e-8, None, 1), (1e-7, None, 1), (1e-7, None, 100), (1e-6, 7e-6, 1), (1e-6, 3e-6, 1)):
+        ref = run(lib, params, tolerance=tol, max_step=max_step, cut=cut)
         if ref.complete:
-            return ref, f"tolerance {tol:g} (the tightest that completes)"
+            grid = f", max_step {max_step:g} s" if max_step else ""
+            return ref, f"tolerance {tol:g}{grid}, h = {H / cut:g} s (the tightest that completes)"
     return ref, "none completes"
 
 
