@@ -104,8 +104,8 @@ pub fn integrate_from<const N: usize>(
 }
 
 /// What a controlled integration must meet: per component i and sub-step of length dt,
-/// |e_i| ≤ min(1, dt / per_time) · (atol_i + rtol · max(|y_i| before, |y_i| after)), e the embedded
-/// error estimate (with `kink_fraction` in place of min(1, dt / per_time) for the first-order
+/// |e_i| ≤ min(1, dt · per_time_inverse) · (atol_i + rtol · max(|y_i| before, |y_i| after)), e the embedded
+/// error estimate (with `kink_fraction` in place of min(1, dt · per_time_inverse) for the first-order
 /// estimate of a sub-step across a kink).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ErrorControl<const N: usize> {
@@ -113,10 +113,10 @@ pub struct ErrorControl<const N: usize> {
     pub rtol: f64,
     /// Absolute tolerance per component (finite, ≥ 0): rtol times the component's nominal scale.
     pub atol: SVector<f64, N>,
-    /// The smooth estimate is held to the tolerance times min(1, dt / per_time): an error per
-    /// unit step, so that the errors of the many sub-steps in `per_time` seconds add up to at
-    /// most the tolerance (a lightly damped oscillation keeps every phase error it was given).
-    pub per_time: f64,
+    /// 1 / per_time: the smooth estimate is held to the tolerance times min(1, dt / per_time),
+    /// an error per unit step, so that the errors of the many sub-steps in `per_time` seconds
+    /// add up to at most the tolerance (a lightly damped oscillation keeps every phase error).
+    pub per_time_inverse: f64,
     /// The first-order estimate of a sub-step across a kink is held to the tolerance times this
     /// (a kink is crossed a few times per run, not at every sub-step).
     pub kink_fraction: f64,
@@ -220,27 +220,30 @@ pub fn integrate_controlled<const N: usize, E>(
         };
         let (next, k4) = rk4_stages(&mut f, &y, k1, step);
         let (k5, extra) = fsal(&next);
-        let mut e = (k4 - k5) * (step / 6.0);
-        // The estimate in units of the bound: per unit step for the smooth estimate.
-        let per_step = (step / control.per_time).min(1.0);
-        let mut weight = SVector::<f64, N>::repeat(per_step);
+        // The estimate against its bound, per component: per unit step for the smooth
+        // estimate; across a kink the first-order estimate where it is the larger.
+        let per_step = (step * control.per_time_inverse).min(1.0);
         let rough = kink(&y, &next);
-        if rough != 0 {
-            for i in (0..N).filter(|&i| rough >> i & 1 == 1) {
+        let measure = |i: usize| -> (f64, f64) {
+            let scale = control.atol[i] + control.rtol * y[i].abs().max(next[i].abs());
+            let smooth = (k4[i] - k5[i]) * (step / 6.0);
+            if rough >> i & 1 == 1 {
                 let first_order = (k5[i] - k1[i]) * (step / 2.0);
-                if e[i].is_nan()
-                    || first_order.abs() * per_step > e[i].abs() * control.kink_fraction
+                if smooth.is_nan()
+                    || first_order.abs() * per_step > smooth.abs() * control.kink_fraction
                 {
-                    (e[i], weight[i]) = (first_order, control.kink_fraction);
+                    return (first_order.abs(), control.kink_fraction * scale);
                 }
             }
-        }
-        let scale =
-            |i: usize| weight[i] * (control.atol[i] + control.rtol * y[i].abs().max(next[i].abs()));
+            (smooth.abs(), per_step * scale)
+        };
         // Written as "within" so that a NaN estimate or state fails the sub-step.
-        let within = (0..N).all(|i| e[i].abs() <= scale(i));
+        let within = (0..N).all(|i| {
+            let (e, bound) = measure(i);
+            e <= bound
+        });
         if within {
-            let regrow = (!on_grid).then(|| growth(error_ratio(&e, scale)));
+            let regrow = (!on_grid).then(|| growth(error_ratio::<N>(&measure)));
             (y, k1) = (next, k5);
             substeps += 1;
             if last {
@@ -263,7 +266,7 @@ pub fn integrate_controlled<const N: usize, E>(
                 on_grid = false;
                 remaining = longest * left as f64;
             }
-            let ratio = error_ratio(&e, scale);
+            let ratio = error_ratio::<N>(&measure);
             let factor = if ratio.is_finite() {
                 (SAFETY * ratio.powf(-1.0 / 3.0)).clamp(MAX_SHRINK, SAFETY)
             } else {
@@ -274,12 +277,14 @@ pub fn integrate_controlled<const N: usize, E>(
     }
 }
 
-/// max_i |e_i| / scale_i (∞ where a scale is zero and the estimate is not).
-fn error_ratio<const N: usize>(e: &SVector<f64, N>, scale: impl Fn(usize) -> f64) -> f64 {
+/// max_i e_i / bound_i over `measure(i) = (e_i, bound_i)` (∞ where a bound is zero and the
+/// estimate is not).
+fn error_ratio<const N: usize>(measure: &impl Fn(usize) -> (f64, f64)) -> f64 {
     (0..N).fold(0.0, |worst: f64, i| {
-        let r = e[i].abs() / scale(i);
+        let (e, bound) = measure(i);
+        let r = e / bound;
         if r.is_nan() {
-            if e[i] == 0.0 {
+            if e == 0.0 {
                 worst
             } else {
                 f64::INFINITY

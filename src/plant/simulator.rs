@@ -49,7 +49,7 @@ pub struct StepControl {
 impl StepControl {
     /// The tolerance when the master gives none: the accuracy the plant promises by default.
     pub const DEFAULT_TOLERANCE: f64 = 1e-6;
-    /// The tolerance holds per this much simulated time, s ([`ErrorControl::per_time`]): at the
+    /// The tolerance holds per this much simulated time, s ([`ErrorControl::per_time_inverse`]): at the
     /// default 1e-4 s sub-step the estimate may reach 1/30 of the tolerance. Chosen, by
     /// measurement, as the strictest value at which the §5 plant under the sign law's ±10 V
     /// chatter still passes every default sub-step (the numpy cross-check stays at rounding).
@@ -92,7 +92,7 @@ impl StepControl {
         ErrorControl {
             rtol,
             atol,
-            per_time: Self::PER_TIME,
+            per_time_inverse: 1.0 / Self::PER_TIME,
             kink_fraction: Self::KINK_FRACTION,
         }
     }
@@ -351,13 +351,12 @@ impl Plant {
         }
         // Refine the grid where it is beyond RK4's stability limit (module doc of `stiffness`).
         // and, for its oscillatory terms, beyond the phase accuracy of RK4_ACCURATE.
-        let stiffness = dynamics.stiffness(&self.state, &u);
-        let rate = stiffness.rate();
-        let oscillation = stiffness.oscillation();
         let grid = n_grid as f64;
-        let n0 = if h * rate <= RK4_STABLE * grid && h * oscillation <= RK4_ACCURATE * grid {
+        let n0 = if dynamics.surely_within(&self.state, h, grid) {
             n_grid
         } else {
+            let stiffness = dynamics.stiffness(&self.state, &u);
+            let (rate, oscillation) = (stiffness.rate(), stiffness.oscillation());
             let n = (h * rate / RK4_STABLE)
                 .max(h * oscillation / RK4_ACCURATE)
                 .ceil()
@@ -410,6 +409,7 @@ impl Plant {
     }
 
     /// The checked result of a step: a finite state and outputs, with the report for it.
+    #[inline]
     fn finish(
         &self,
         next: PlantState,

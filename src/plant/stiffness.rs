@@ -130,6 +130,36 @@ impl Stiffness {
 }
 
 impl Dynamics {
+    /// Whether `n` sub-steps over `h` are certainly within [`RK4_STABLE`] and [`RK4_ACCURATE`]
+    /// at `x`, without square roots or divisions (it is asked every step): a sufficient test on
+    /// the same terms, with (ωh + ωs)² ≤ 1.1 ωh² + 11 ωs², the largest opening Kv u_max and the
+    /// smaller pressure margin of the two valve sides. When it says no, [`Dynamics::stiffness`]
+    /// decides.
+    pub fn surely_within(&self, x: &PlantState, h: f64, n: f64) -> bool {
+        let a = self.actuator();
+        let fbv = self.four_beta_over_vt();
+        let theta_sq = x.theta_m.iter().fold(0.0f64, |m, t| m.max(t * t));
+        let spring_rate = a.g_spring
+            + 3.0 * a.gn * theta_sq
+            + a.ng * a.ng * self.arm_coefficients().gravity_stiffness_bound();
+        // (h (ωh + ωs))² ≤ h² (1.1 ωh² + 11 ωs²) ≤ (RK4_ACCURATE n)², from 2 ωh ωs ≤ 0.1 ωh² + 10 ωs²
+        // (tight when the spring is the slower, as at the §5 values).
+        let oscillation = h * h * (1.1 * fbv * a.dm * a.dm + 11.0 * spring_rate)
+            <= RK4_ACCURATE * RK4_ACCURATE * n * n * a.jm;
+        // h (4βe Kt / Vt + Bm / Jm) ≤ 1.2 n
+        let poles = h * (fbv * a.kt * a.jm + a.bm) <= 1.2 * n * a.jm;
+        // h λp,valve ≤ 1.2 n, λp,valve = (4βe/Vt) Cd w/√ρ · Kv u_max / (2 √margin)
+        let margin = x
+            .p_l
+            .iter()
+            .fold(a.ps, |m, p| m.min(a.ps - p.abs()))
+            .max(MARGIN_FLOOR * a.ps);
+        let valve = h * fbv * self.orifice() * a.kv * a.u_max;
+        let valve = valve * valve <= 5.76 * n * n * margin;
+        // 0.05 + 1.2 + 1.2 ≤ RK4_STABLE
+        oscillation && poles && valve
+    }
+
     /// The bound of the module doc at state `x` with the command `u` held.
     pub fn stiffness(&self, x: &PlantState, u: &Vector3<f64>) -> Stiffness {
         let a = self.actuator();
