@@ -183,6 +183,37 @@ impl fmt::Display for PlantError {
 
 impl std::error::Error for PlantError {}
 
+/// The sub-step count for `h` when the stiffness bound may bind (see [`Plant::step_with_outputs`]):
+/// at least `grid`, with h / n within [`RK4_STABLE`] and [`RK4_ACCURATE`] of the bound, or the
+/// step declined when that exceeds `budget`.
+#[cold]
+#[inline(never)]
+fn stiff_grid(
+    dynamics: &Dynamics,
+    state: &PlantState,
+    u: &Vector3<f64>,
+    h: f64,
+    grid: f64,
+    budget: usize,
+) -> Result<usize, PlantError> {
+    let stiffness = dynamics.stiffness(state, u);
+    let (rate, oscillation) = (stiffness.rate(), stiffness.oscillation());
+    let n = (h * rate / RK4_STABLE)
+        .max(h * oscillation / RK4_ACCURATE)
+        .ceil()
+        .max(grid);
+    if n.is_nan() || n > budget as f64 {
+        return Err(PlantError::TooMuchWork {
+            h,
+            budget,
+            dt: h / n,
+            rate,
+            stiffest: stiffness.dominant(),
+        });
+    }
+    Ok(n as usize)
+}
+
 /// The integrated plant with its input held between steps (zero-order hold).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
@@ -352,25 +383,12 @@ impl Plant {
         // Refine the grid where it is beyond RK4's stability limit (module doc of `stiffness`).
         // and, for its oscillatory terms, beyond the phase accuracy of RK4_ACCURATE.
         let grid = n_grid as f64;
+        // A branch to an out-of-line function, not a select: the sub-step length must not wait
+        // for the test on the usual path.
         let n0 = if dynamics.surely_within(&self.state, h, grid) {
             n_grid
         } else {
-            let stiffness = dynamics.stiffness(&self.state, &u);
-            let (rate, oscillation) = (stiffness.rate(), stiffness.oscillation());
-            let n = (h * rate / RK4_STABLE)
-                .max(h * oscillation / RK4_ACCURATE)
-                .ceil()
-                .max(grid);
-            if n.is_nan() || n > budget as f64 {
-                return Err(PlantError::TooMuchWork {
-                    h,
-                    budget,
-                    dt: h / n,
-                    rate,
-                    stiffest: stiffness.dominant(),
-                });
-            }
-            n as usize
+            stiff_grid(dynamics, &self.state, &u, h, grid, budget)?
         };
         let run = integrate_controlled(
             f,
