@@ -36,7 +36,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from conformance.capi import DISCARD, OK, Library  # noqa: E402
+from conformance.capi import DISCARD, OK, WARNING, Library  # noqa: E402
 from conformance.child import PLANT, require_fmus  # noqa: E402
 
 H = 1e-4
@@ -77,7 +77,7 @@ class Run:
 
     @property
     def complete(self) -> bool:
-        return self.status == OK
+        return self.status in (OK, WARNING)
 
 
 def discards_logged(inst) -> None:
@@ -107,12 +107,13 @@ def run(lib, params: dict, tolerance: float | None = None, max_step: float | Non
         for j in range(cut):
             before = inst.get_reals(STATES)[1]
             status = inst.call("fmi2DoStep", (k + j / cut) * H, H / cut, 1)
-            if status != OK:
+            # fmi2Warning is a completed step with a caveat (a joint left its Table 1 range).
+            if status not in (OK, WARNING):
                 message = inst.log[-1].text if inst.log else ""
                 # Nothing was published: the outputs are the last accepted step's, bit for bit.
                 assert inst.get_reals(STATES)[1] == before
                 break
-        if status != OK:
+        if status not in (OK, WARNING):
             break
         rows.append(inst.get_reals(STATES)[1])
     seconds = time.perf_counter() - started
