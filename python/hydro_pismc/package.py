@@ -1,18 +1,29 @@
 """Build and package every FMU of the workspace.
 
     python -m hydro_pismc.package [--profile release|debug] [--out dist] [--only ID ...]
+                                  [--platforms linux64 win64]
 
 For each ``modelDescription/<modelIdentifier>.xml`` whose crate ``fmus/<snake_case id>/`` exists
 (an XML without its crate yet is skipped, with a note), this
 
-1. runs ``cargo build [--release] -p <crate>`` and takes the cdylib cargo reports;
-2. checks the binary carries the XML's GUID (a stale binary fails here, not in a user's tool);
-3. stages ``modelDescription.xml`` and ``binaries/linux64/<modelIdentifier>.so`` (no ``lib``
-   prefix), runs the model's reference run on the staged FMU through fmpy and writes
+1. builds the cdylib for every FMI platform (default both): linux64 with ``cargo zigbuild
+   --target x86_64-unknown-linux-gnu.2.17`` (zig and cargo-zigbuild from requirements.txt, so the
+   binary needs nothing newer than GLIBC_2.17), win64 with ``cargo build --target
+   x86_64-pc-windows-gnu`` (MinGW-w64, see .cargo/config.toml);
+2. keeps the full binary, debug info included, in ``<out>/debug/<platform>/`` (for crash
+   reports) and strips the copy that goes into the FMU;
+3. checks each binary (hydro_pismc.binaries): the platform's format and machine, the XML's GUID
+   (a stale binary fails here, not in a user's tool), exactly the 34 fmi2 functions in the
+   ELF/PE export table, and for linux64 no GLIBC symbol version newer than 2.17;
+4. stages ``modelDescription.xml`` and ``binaries/<platform>/<modelIdentifier>.so|.dll`` (no
+   ``lib`` prefix), runs the model's reference run on the staged FMU through fmpy and writes
    ``documentation/reference_run.png`` and ``documentation/index.html`` (the hand-written part
    comes from ``python/hydro_pismc/docs/<modelIdentifier>.html``, the variable table from the XML);
-4. zips it to ``<out>/<modelIdentifier>.fmu`` deterministically (sorted entries, fixed
+5. zips it to ``<out>/<modelIdentifier>.fmu`` deterministically (sorted entries, fixed
    timestamps and permissions), and validates the result with fmpy.
+
+A binary built elsewhere (darwin64 from a macOS user's own cargo build) is added to an FMU with
+``python -m hydro_pismc.merge``, under the same checks.
 
 Any failure stops the run with a non-zero exit status and says what failed.
 """
@@ -34,13 +45,19 @@ import tomllib
 import zipfile
 from pathlib import Path
 
+from . import binaries
 from . import model_description as mdx
 from . import tables
 from .reference import REFERENCE_RUNS
 
 REPO = Path(__file__).resolve().parents[2]
 DOCS = Path(__file__).resolve().parent / "docs"
-FMI_PLATFORM = "linux64"
+# How each FMI platform is built here: cargo's target, the target given to cargo (zigbuild's
+# glibc suffix), whether cargo-zigbuild links it, the strip tool (Debian's binutils).
+BUILDS = {
+    "linux64": ("x86_64-unknown-linux-gnu", "x86_64-unknown-linux-gnu.2.17", True, "strip"),
+    "win64": ("x86_64-pc-windows-gnu", "x86_64-pc-windows-gnu", False, "x86_64-w64-mingw32-strip"),
+}
 # 1980-01-01 00:00:00, the earliest time a zip entry can carry.
 ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 
@@ -56,8 +73,25 @@ def log(msg: str) -> None:
 def check_platform() -> None:
     if not (sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64")):
         raise PackagingError(
-            f"only {FMI_PLATFORM} (Linux x86_64) binaries are built; this is {sys.platform}/{platform.machine()}"
+            f"the FMUs are built on Linux x86_64 (for {', '.join(BUILDS)}); this is {sys.platform}/{platform.machine()}"
         )
+
+
+def cargo_env(fmi_platform: str) -> dict[str, str]:
+    """The environment of the cargo build for one platform."""
+    env = dict(os.environ)
+    # cargo-zigbuild and zig (PyPI's ziglang, `python -m ziglang`) come from this interpreter's venv.
+    env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
+    if fmi_platform == "win64":
+        # fmi-sys runs bindgen (libclang) for the target; it needs the MinGW gcc's own headers.
+        var = "BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu"
+        if var not in env:
+            gcc = shutil.which("x86_64-w64-mingw32-gcc")
+            if gcc is None:
+                raise PackagingError("x86_64-w64-mingw32-gcc not found: run bash scripts/setup.sh")
+            inc = subprocess.run([gcc, "-print-file-name=include"], capture_output=True, text=True, check=True)
+            env[var] = f"-I{inc.stdout.strip()}"
+    return env
 
 
 def crate_for(md: mdx.ModelDescription, repo: Path = REPO) -> tuple[str, Path] | None:
@@ -75,13 +109,24 @@ def crate_for(md: mdx.ModelDescription, repo: Path = REPO) -> tuple[str, Path] |
     return name, crate_dir
 
 
-def cargo_build(package: str, crate_dir: Path, profile: str, repo: Path = REPO) -> Path:
-    """Build one cdylib and return the shared library cargo produced."""
-    cmd = ["cargo", "build", "-p", package, "--message-format=json-render-diagnostics"]
+def cargo_build(package: str, crate_dir: Path, profile: str, fmi_platform: str = "linux64", repo: Path = REPO) -> Path:
+    """Build one cdylib for one FMI platform and return the shared library cargo produced."""
+    triple, cargo_target, zig, _ = BUILDS[fmi_platform]
+    suffix = binaries.PLATFORMS[fmi_platform][2]
+    cmd = ["cargo", "zigbuild" if zig else "build", "--target", cargo_target, "-p", package,
+           "--manifest-path", str(repo / "Cargo.toml"), "--message-format=json-render-diagnostics"]
     if profile == "release":
         cmd.insert(2, "--release")
-    log(" ".join(cmd[:-1]))
-    proc = subprocess.run(cmd, cwd=repo, stdout=subprocess.PIPE, text=True)
+    if zig:
+        if shutil.which("cargo-zigbuild", path=cargo_env(fmi_platform)["PATH"]) is None:
+            raise PackagingError("cargo-zigbuild not found: run bash scripts/setup.sh (requirements.txt pins it)")
+    # zig reports its own include directories relative to the working directory when they lie
+    # under it (.venv/...), and cargo-zigbuild hands them to bindgen, which runs elsewhere: so
+    # cargo runs from target/, which is outside .venv.
+    cwd = repo / "target"
+    cwd.mkdir(exist_ok=True)
+    log(" ".join(cmd[:-3]))
+    proc = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, text=True, env=cargo_env(fmi_platform))
     if proc.returncode != 0:
         raise PackagingError(f"{' '.join(cmd)} failed with exit status {proc.returncode}")
     libs = []
@@ -95,36 +140,34 @@ def cargo_build(package: str, crate_dir: Path, profile: str, repo: Path = REPO) 
         target = msg.get("target", {})
         same_crate = Path(msg.get("manifest_path", "")).resolve() == (crate_dir / "Cargo.toml").resolve()
         if same_crate and "cdylib" in target.get("kind", []):
-            libs += [Path(f) for f in msg.get("filenames", []) if f.endswith(".so")]
-    if len(libs) != 1 or not libs[0].is_file():
-        raise PackagingError(f"cargo built no single cdylib (.so) for {package}: {libs}")
+            libs += [Path(f) for f in msg.get("filenames", []) if f.endswith(suffix)]
+    if len(libs) != 1 or not libs[0].is_file() or triple not in libs[0].parts:
+        raise PackagingError(f"cargo built no single {triple} cdylib ({suffix}) for {package}: {libs}")
     return libs[0]
 
 
-def check_binary(lib: Path, md: mdx.ModelDescription) -> None:
-    data = lib.read_bytes()
-    if md.guid.encode() not in data:
-        raise PackagingError(
-            f"{lib} does not contain the GUID {md.guid} of {md.path}: binary and XML are from different builds"
-        )
-    # Look the functions up in the dynamic symbol table, the way an FMI importer does.
-    handle = ctypes.CDLL(str(lib), mode=os.RTLD_LOCAL)
-    missing = [f for f in REQUIRED_FUNCTIONS if not hasattr(handle, f)]
-    if missing:
-        raise PackagingError(f"{lib} does not export {', '.join(missing)}")
+def strip(lib: Path, fmi_platform: str, dest: Path) -> None:
+    """The FMU's copy of a binary: symbols and debug info removed (the dynamic exports stay)."""
+    tool = BUILDS[fmi_platform][3]
+    if shutil.which(tool) is None:
+        raise PackagingError(f"{tool} not found: run bash scripts/setup.sh")
+    subprocess.run([tool, "--strip-all", "-o", str(dest), str(lib)], check=True)
 
 
-# Every FMI 2.0 common and co-simulation function (fmpy binds all of them by name).
-REQUIRED_FUNCTIONS = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
-    "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
-    "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
-    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
-]
+def check_binary(lib: Path, md: mdx.ModelDescription, fmi_platform: str = "linux64") -> None:
+    try:
+        binaries.check(lib, fmi_platform, md.guid)
+    except binaries.BinaryError as e:
+        raise PackagingError(f"{md.model_identifier}, {fmi_platform}: {e}") from None
+    if fmi_platform == "linux64":
+        # Look the functions up the way an FMI importer does, too: dlopen and dlsym.
+        handle = ctypes.CDLL(str(lib), mode=os.RTLD_LOCAL)
+        missing = [f for f in REQUIRED_FUNCTIONS if not hasattr(handle, f)]
+        if missing:
+            raise PackagingError(f"{lib} does not export {', '.join(missing)}")
+
+
+REQUIRED_FUNCTIONS = list(binaries.FMI2_FUNCTIONS)
 
 
 STYLE = """
@@ -197,6 +240,16 @@ description excludes (e.g. "&gt; 0") is refused with fmi2Error and leaves the st
 """
 
 
+def shrink_png(png: Path) -> None:
+    """The plot as a 256-colour palette PNG: a third of matplotlib's RGBA file, the same picture
+    to the eye (lines on white), and deterministic (median cut, no dithering)."""
+    from PIL import Image
+
+    with Image.open(png) as im:
+        q = im.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    q.save(png, "PNG", optimize=True)
+
+
 def write_zip(stage: Path, target: Path) -> None:
     """Deterministic archive: sorted entries, fixed time and permissions, fixed compression."""
     files = sorted(p for p in stage.rglob("*") if p.is_file())
@@ -213,7 +266,9 @@ def write_zip(stage: Path, target: Path) -> None:
     os.replace(tmp, target)
 
 
-def package_one(md: mdx.ModelDescription, profile: str, out: Path, repo: Path = REPO) -> Path | None:
+def package_one(
+    md: mdx.ModelDescription, profile: str, out: Path, repo: Path = REPO, platforms: tuple[str, ...] = tuple(BUILDS)
+) -> Path | None:
     ident = md.model_identifier
     crate = crate_for(md, repo)
     if crate is None:
@@ -225,32 +280,42 @@ def package_one(md: mdx.ModelDescription, profile: str, out: Path, repo: Path = 
         raise PackagingError(f"{ident}: write its documentation fragment {fragment_path}")
     if ident not in REFERENCE_RUNS:
         raise PackagingError(f"{ident}: register its reference run in hydro_pismc.reference.REFERENCE_RUNS")
-    lib = cargo_build(package, crate_dir, profile, repo)
-    check_binary(lib, md)
     out.mkdir(parents=True, exist_ok=True)
+    libs = {p: cargo_build(package, crate_dir, profile, p, repo) for p in platforms}
     with tempfile.TemporaryDirectory(prefix=f"package_{ident}_") as tmp:
         stage = Path(tmp) / ident
-        (stage / "binaries" / FMI_PLATFORM).mkdir(parents=True)
-        (stage / "documentation").mkdir()
+        (stage / "documentation").mkdir(parents=True)
         shutil.copyfile(md.path, stage / "modelDescription.xml")
-        shutil.copyfile(lib, stage / "binaries" / FMI_PLATFORM / f"{ident}.so")
+        for p, lib in libs.items():
+            name = f"{ident}{binaries.PLATFORMS[p][2]}"
+            debug = out / "debug" / p / name
+            debug.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(lib, debug)  # with its debug info, for crash reports
+            (stage / "binaries" / p).mkdir(parents=True)
+            strip(lib, p, stage / "binaries" / p / name)
+            check_binary(stage / "binaries" / p / name, md, p)
         log(f"{ident}: reference run")
         # Run on a copy, so nothing the run leaves behind can end up in the archive.
         run_dir = Path(tmp) / "run"
         shutil.copytree(stage, run_dir)
         png = stage / "documentation" / "reference_run.png"
         summary = REFERENCE_RUNS[ident](run_dir, png)
+        shrink_png(png)
         (stage / "documentation" / "index.html").write_text(
             index_html(md, fragment_path.read_text(encoding="utf-8"), summary), encoding="utf-8"
         )
         target = out / f"{ident}.fmu"
         write_zip(stage, target)
-    problems = validate(target)
-    if problems:
-        raise PackagingError(f"{target}: fmpy validation found {len(problems)} problems:\n" + "\n".join(problems))
+    check_archive(target)
     digest = hashlib.sha256(target.read_bytes()).hexdigest()
     log(f"{ident}: wrote {target} ({target.stat().st_size} bytes, sha256 {digest[:16]}…)")
     return target
+
+
+def check_archive(target: Path) -> None:
+    problems = validate(target)
+    if problems:
+        raise PackagingError(f"{target}: fmpy validation found {len(problems)} problems:\n" + "\n".join(problems))
 
 
 def validate(fmu: Path) -> list[str]:
@@ -264,9 +329,13 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--profile", choices=("release", "debug"), default="release")
     p.add_argument("--out", type=Path, default=REPO / "dist")
     p.add_argument("--only", nargs="*", metavar="MODEL_IDENTIFIER", help="package only these")
+    p.add_argument("--platforms", nargs="+", choices=tuple(BUILDS), default=list(BUILDS),
+                   help="FMI platforms to build (default: all); linux64 is needed for the reference run")
     args = p.parse_args(argv)
     try:
         check_platform()
+        if "linux64" not in args.platforms:
+            raise PackagingError("--platforms must include linux64: the reference run is made on this machine")
         xmls = sorted((REPO / "modelDescription").glob("*.xml"))
         if not xmls:
             raise PackagingError(f"no model descriptions in {REPO / 'modelDescription'}")
@@ -285,7 +354,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise PackagingError(f"{xml}: {e}") from e
             if xml.stem != md.model_identifier:
                 raise PackagingError(f"{xml}: file name must be the modelIdentifier {md.model_identifier}.xml")
-            target = package_one(md, args.profile, args.out.resolve())
+            target = package_one(md, args.profile, args.out.resolve(), platforms=tuple(args.platforms))
             if target is not None:
                 built.append(target)
         if not built:

@@ -34,6 +34,14 @@ pub struct Fmu {
     _dir: Extracted,
 }
 
+/// The FMI 2.0 platform directory of the binaries this build of the runner loads.
+#[cfg(windows)]
+const FMI_PLATFORM: &str = "win64";
+#[cfg(target_os = "macos")]
+const FMI_PLATFORM: &str = "darwin64";
+#[cfg(not(any(windows, target_os = "macos")))]
+const FMI_PLATFORM: &str = "linux64";
+
 static EXTRACTIONS: AtomicUsize = AtomicUsize::new(0);
 
 fn extract(archive: &Path) -> Result<PathBuf, String> {
@@ -65,10 +73,11 @@ impl Fmu {
         let xml = dir.dir.join("modelDescription.xml");
         let text = std::fs::read_to_string(&xml).map_err(|e| format!("{}: {e}", xml.display()))?;
         let md = ModelDescription::parse(&text)?;
-        let so = dir
-            .dir
-            .join("binaries/linux64")
-            .join(format!("{}.so", md.model_identifier));
+        let so = dir.dir.join("binaries").join(FMI_PLATFORM).join(format!(
+            "{}.{}",
+            md.model_identifier,
+            std::env::consts::DLL_EXTENSION
+        ));
         // SAFETY: loading an FMU binary runs its initialisers; that is what an importer does.
         let binding = unsafe { Fmi2Binding::new(&so) }
             .map_err(|e| format!("{}: cannot load: {e}", so.display()))?;

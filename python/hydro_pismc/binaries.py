@@ -1,0 +1,196 @@
+"""What an FMU binary is and exports, read from its own tables (ELF: pyelftools, PE: pefile,
+Mach-O: macholib), and the packager's checks on it.
+
+    python -m hydro_pismc.binaries PATH...     # format, machine, exports, newest GLIBC version
+
+An FMI 2.0 binary for platform P must be P's format and machine, carry its modelDescription's
+GUID (binary and XML from the same build), export exactly the 34 FMI 2.0 functions, and, for
+linux64, need no glibc symbol version newer than GLIBC_2.17 (so it loads on RHEL/CentOS 7,
+Ubuntu 18.04, Debian 9 and everything newer).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+# Every FMI 2.0 common and co-simulation function (fmpy binds all of them by name).
+FMI2_FUNCTIONS = (
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
+    "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
+    "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
+    "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+)
+
+# The FMI 2.0 platforms this project can put in an FMU: (binary format, accepted machines, suffix).
+PLATFORMS = {
+    "linux64": ("ELF", ("x86_64",), ".so"),
+    "win64": ("PE", ("x86_64",), ".dll"),
+    "darwin64": ("Mach-O", ("x86_64", "arm64"), ".dylib"),
+}
+GLIBC_FLOOR = (2, 17)
+
+
+class BinaryError(ValueError):
+    pass
+
+
+@dataclass
+class Binary:
+    path: Path
+    format: str
+    machines: list[str]
+    exports: list[str]
+    needed: list[str] = field(default_factory=list)
+    glibc: list[str] = field(default_factory=list)  # GLIBC_x.y versions needed, oldest first
+
+    @property
+    def newest_glibc(self) -> tuple[int, ...] | None:
+        return max((_version(v) for v in self.glibc), default=None)
+
+
+def _version(v: str) -> tuple[int, ...]:
+    return tuple(int(x) for x in v.removeprefix("GLIBC_").split("."))
+
+
+def _elf(path: Path) -> Binary:
+    from elftools.elf.elffile import ELFFile
+    from elftools.elf.gnuversions import GNUVerNeedSection
+
+    with path.open("rb") as f:
+        elf = ELFFile(f)
+        machine = {"EM_X86_64": "x86_64", "EM_AARCH64": "aarch64", "EM_386": "x86"}.get(
+            elf["e_machine"], str(elf["e_machine"])
+        )
+        dynsym = elf.get_section_by_name(".dynsym")
+        exports = sorted(
+            s.name
+            for s in (dynsym.iter_symbols() if dynsym is not None else [])
+            if s.name
+            and s["st_shndx"] != "SHN_UNDEF"
+            and s["st_info"]["bind"] in ("STB_GLOBAL", "STB_WEAK", "STB_GNU_UNIQUE")
+        )
+        glibc, needed = set(), []
+        for sec in elf.iter_sections():
+            if isinstance(sec, GNUVerNeedSection):
+                for verneed, aux in sec.iter_versions():
+                    glibc.update(a.name for a in aux if a.name.startswith("GLIBC_"))
+        dynamic = elf.get_section_by_name(".dynamic")
+        if dynamic is not None:
+            needed = [t.needed for t in dynamic.iter_tags() if t.entry.d_tag == "DT_NEEDED"]
+    return Binary(path, "ELF", [machine], exports, needed, sorted(glibc, key=_version))
+
+
+def _pe(path: Path) -> Binary:
+    import pefile
+
+    pe = pefile.PE(str(path), fast_load=True)
+    try:
+        pe.parse_data_directories(
+            directories=[
+                pefile.DIRECTORY_ENTRY["IMAGE_DIRECTORY_ENTRY_EXPORT"],
+                pefile.DIRECTORY_ENTRY["IMAGE_DIRECTORY_ENTRY_IMPORT"],
+            ]
+        )
+        machine = {0x8664: "x86_64", 0x14C: "x86", 0xAA64: "arm64"}.get(
+            pe.FILE_HEADER.Machine, hex(pe.FILE_HEADER.Machine)
+        )
+        exports = []
+        if hasattr(pe, "DIRECTORY_ENTRY_EXPORT"):
+            for s in pe.DIRECTORY_ENTRY_EXPORT.symbols:
+                # An entry without a name is still an export (by ordinal).
+                exports.append(s.name.decode() if s.name else f"#{s.ordinal}")
+        needed = [i.dll.decode() for i in getattr(pe, "DIRECTORY_ENTRY_IMPORT", [])]
+        if not pe.FILE_HEADER.Characteristics & 0x2000:  # IMAGE_FILE_DLL
+            raise BinaryError(f"{path}: a PE image, but not a DLL")
+    finally:
+        pe.close()
+    return Binary(path, "PE", [machine], sorted(exports), needed)
+
+
+def _macho(path: Path) -> Binary:
+    from macholib.mach_o import CPU_TYPE_NAMES, MH_DYLIB
+    from macholib.MachO import MachO
+    from macholib.SymbolTable import SymbolTable
+
+    m = MachO(str(path))
+    machines, per_arch = [], []
+    for header in m.headers:
+        if header.header.filetype != MH_DYLIB:
+            raise BinaryError(f"{path}: a Mach-O file, but not a dynamic library (MH_DYLIB)")
+        name = CPU_TYPE_NAMES.get(header.header.cputype, str(header.header.cputype))
+        machines.append({"x86_64": "x86_64", "ARM64": "arm64"}.get(name, name))
+        table = SymbolTable(m, header)
+        per_arch.append(sorted(n.decode().removeprefix("_") for _, n in table.extdefsyms))
+    if any(e != per_arch[0] for e in per_arch):
+        raise BinaryError(f"{path}: the architectures of this universal binary export different symbols")
+    return Binary(path, "Mach-O", machines, per_arch[0])
+
+
+MAGIC = {
+    b"\x7fELF": _elf,
+    b"MZ": _pe,
+    b"\xcf\xfa\xed\xfe": _macho,  # 64-bit, little-endian
+    b"\xca\xfe\xba\xbe": _macho,  # universal
+}
+
+
+def inspect(path: str | Path) -> Binary:
+    path = Path(path)
+    head = path.read_bytes()[:4]
+    for magic, reader in MAGIC.items():
+        if head.startswith(magic):
+            return reader(path)
+    raise BinaryError(f"{path}: neither ELF, PE nor Mach-O (starts with {head!r})")
+
+
+def check(path: str | Path, platform: str, guid: str) -> Binary:
+    """The packager's checks of one binary for one FMI platform; raises BinaryError."""
+    if platform not in PLATFORMS:
+        raise BinaryError(f"{platform}: not one of the FMI 2.0 platforms {', '.join(PLATFORMS)}")
+    fmt, machines, _ = PLATFORMS[platform]
+    b = inspect(path)
+    if b.format != fmt or not set(b.machines) <= set(machines):
+        raise BinaryError(
+            f"{path}: {b.format} for {'/'.join(b.machines)}; {platform} needs {fmt} for {' or '.join(machines)}"
+        )
+    if guid.encode() not in Path(path).read_bytes():
+        raise BinaryError(f"{path} does not contain the GUID {guid}: binary and XML are from different builds")
+    missing = sorted(set(FMI2_FUNCTIONS) - set(b.exports))
+    extra = sorted(set(b.exports) - set(FMI2_FUNCTIONS))
+    if missing or extra:
+        raise BinaryError(
+            f"{path}: must export exactly the {len(FMI2_FUNCTIONS)} FMI 2.0 functions; "
+            f"missing {missing}, extra {extra}"
+        )
+    if fmt == "ELF" and (b.newest_glibc or (0,)) > GLIBC_FLOOR:
+        raise BinaryError(
+            f"{path} needs GLIBC_{'.'.join(map(str, b.newest_glibc))}; linux64 binaries may need at most "
+            f"GLIBC_{'.'.join(map(str, GLIBC_FLOOR))} (build with cargo zigbuild --target x86_64-unknown-linux-gnu.2.17)"
+        )
+    return b
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("paths", nargs="+", type=Path)
+    args = p.parse_args(argv)
+    for path in args.paths:
+        b = inspect(path)
+        glibc = f", newest {b.glibc[-1]}" if b.glibc else ""
+        extra = sorted(set(b.exports) - set(FMI2_FUNCTIONS))
+        print(
+            f"{path}: {b.format} {'/'.join(b.machines)}, {path.stat().st_size} bytes, {len(b.exports)} exports"
+            f" ({sum(e in FMI2_FUNCTIONS for e in b.exports)} fmi2, other: {extra}){glibc}; needs {b.needed}"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
