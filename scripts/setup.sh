@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
-# Creates .venv (python3 -m venv) and installs the pinned requirements.txt into it.
-# Idempotent: a second run with unchanged requirements does nothing.
+# Installs what is missing (scripts/prerequisites.sh: Debian packages as root, rustup's Windows
+# target; --test: what the test suite needs too), creates .venv (python3 -m venv) and installs the
+# pinned requirements.txt into it (zig and cargo-zigbuild among them).
+# Idempotent: a second run with everything in place does nothing.
+#
+#   bash scripts/setup.sh [--test]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+bash scripts/prerequisites.sh "$@"
 
 PYTHON="${PYTHON:-python3}"
 VENV=.venv

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-bash scripts/setup.sh  # idempotent: a no-op when .venv matches requirements.txt
+bash scripts/setup.sh --test  # idempotent: a no-op when everything is in place
 PY=.venv/bin/python
 export PYTHONPATH="$PWD/python${PYTHONPATH:+:$PYTHONPATH}"
 

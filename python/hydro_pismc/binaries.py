@@ -115,7 +115,7 @@ def _pe(path: Path) -> Binary:
 
 
 def _macho(path: Path) -> Binary:
-    from macholib.mach_o import CPU_TYPE_NAMES, MH_DYLIB
+    from macholib.mach_o import CPU_TYPE_NAMES, MH_DYLIB, N_PEXT
     from macholib.MachO import MachO
     from macholib.SymbolTable import SymbolTable
 
@@ -127,7 +127,13 @@ def _macho(path: Path) -> Binary:
         name = CPU_TYPE_NAMES.get(header.header.cputype, str(header.header.cputype))
         machines.append({"x86_64": "x86_64", "ARM64": "arm64"}.get(name, name))
         table = SymbolTable(m, header)
-        per_arch.append(sorted(n.decode().removeprefix("_") for _, n in table.extdefsyms))
+        # External, defined, not "private external" (N_PEXT), and not one of the two symbols every
+        # dylib's linker defines (the image's own Mach-O header and its __dso_handle).
+        per_arch.append(sorted(
+            n.decode().removeprefix("_")
+            for s, n in table.extdefsyms
+            if not s.n_type & N_PEXT and n not in (b"__mh_dylib_header", b"___dso_handle")
+        ))
     if any(e != per_arch[0] for e in per_arch):
         raise BinaryError(f"{path}: the architectures of this universal binary export different symbols")
     return Binary(path, "Mach-O", machines, per_arch[0])
