@@ -151,7 +151,10 @@ def strip(lib: Path, fmi_platform: str, dest: Path) -> None:
     tool = BUILDS[fmi_platform][3]
     if shutil.which(tool) is None:
         raise PackagingError(f"{tool} not found: run bash scripts/setup.sh")
-    subprocess.run([tool, "--strip-all", "-o", str(dest), str(lib)], check=True)
+    # GNU strip writes the current time into a PE header unless SOURCE_DATE_EPOCH says otherwise
+    # (the linker wrote 0: exports_build.rs passes --no-insert-timestamp).
+    env = {**os.environ, "SOURCE_DATE_EPOCH": "0"}
+    subprocess.run([tool, "--strip-all", "-o", str(dest), str(lib)], check=True, env=env)
 
 
 def check_binary(lib: Path, md: mdx.ModelDescription, fmi_platform: str = "linux64") -> None:

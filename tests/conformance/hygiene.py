@@ -1,6 +1,7 @@
 """Binary hygiene of each packaged FMU's shared library: its dynamic symbol table exports exactly
 the 34 fmi2* functions of FMI 2.0 (fmus/exports.map hides fmi-sys's `callback_log`), it needs
-nothing beyond the C runtime (libc, libm, libgcc_s, the dynamic loader), and the newest glibc
+nothing beyond the C runtime (libc, libm, libgcc_s, the dynamic loader; libpthread and libdl,
+separate libraries in the glibc 2.17 the linux64 binary is built against), and the newest glibc
 symbol version it needs is recorded (binutils: nm -D, readelf -d, objdump -T).
 
     python -m conformance.hygiene dist/HydraulicManipulator.fmu dist/PismcController.fmu
@@ -17,7 +18,9 @@ from pathlib import Path
 
 from .capi import FUNCTIONS
 
-ALLOWED_NEEDED = re.compile(r"^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|ld-linux-x86-64\.so\.2)$")
+ALLOWED_NEEDED = re.compile(
+    r"^(libc\.so\.6|libm\.so\.6|libgcc_s\.so\.1|ld-linux-x86-64\.so\.2|libpthread\.so\.0|libdl\.so\.2)$"
+)
 
 
 def _run(*cmd) -> str:
@@ -57,7 +60,7 @@ def inspect_so(so: Path) -> dict:
 
 def inspect_fmu(fmu: Path) -> dict:
     with tempfile.TemporaryDirectory() as d, zipfile.ZipFile(fmu) as z:
-        sos = [n for n in z.namelist() if n.startswith("binaries/") and n.endswith(".so")]
+        sos = [n for n in z.namelist() if n.startswith("binaries/linux64/") and n.endswith(".so")]
         z.extractall(d, members=sos)
         result = inspect_so(Path(d) / sos[0])
     result["fmu"] = fmu.name

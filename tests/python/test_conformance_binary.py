@@ -23,6 +23,6 @@ def test_binary_hygiene(fmu):
     assert r["export_count"] == 34
     assert r["unexpected_needed"] == [], r["needed"]
     assert r["newest_glibc"] is not None
-    # Recorded in out/conformance.md; a jump past the build machine's glibc would show up here.
+    # Recorded in out/conformance.md; the linux64 binary is built against glibc 2.17 (issue 13).
     major, minor = map(int, r["newest_glibc"].split(".")[:2])
-    assert (major, minor) <= (2, 36), r
+    assert (major, minor) <= (2, 17), r

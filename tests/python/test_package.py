@@ -16,6 +16,7 @@ from hydro_pismc import package, tables
 
 EXPECTED_ENTRIES = [
     "binaries/linux64/HydraulicManipulator.so",
+    "binaries/win64/HydraulicManipulator.dll",
     "documentation/index.html",
     "documentation/reference_run.png",
     "modelDescription.xml",
