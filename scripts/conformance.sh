@@ -6,12 +6,12 @@
 #   bash scripts/conformance.sh --long   # + 10^7 misuse calls, the complete extreme-parameter scan,
 #                                        #   the full 4 s closed loop under valgrind, cargo fuzz 60 s/target
 #
-# Needs valgrind; --long also needs cargo-fuzz (`cargo install cargo-fuzz`), run on the stable
+# setup.sh --test installs valgrind; --long also needs cargo-fuzz (`cargo install cargo-fuzz`), run on the stable
 # toolchain with RUSTC_BOOTSTRAP=1 (libFuzzer's -Zsanitizer flags are nightly features).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-bash scripts/setup.sh
+bash scripts/setup.sh --test  # valgrind among what it installs
 PY=.venv/bin/python
 export PYTHONPATH="$PWD/tests:$PWD/python${PYTHONPATH:+:$PYTHONPATH}"
 "$PY" -m hydro_pismc.package --out dist
