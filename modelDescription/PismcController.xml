@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PismcController"
-  guid="{16933714-62f6-9feb-d3e8-0ebb04715396}"
+  guid="{e78b3a83-709e-c85a-6600-bf92f6a3e1c0}"
   description="Proportional-Integral Sliding Mode Control of the hydraulic 3-DOF arm with the chattering-free continuous switching function, and the Independent Joint Control baseline. Sampled-data: each doStep(t_k, h) samples the inputs at t_k, computes u_k and holds it over [t_k, t_k+h]; outputs do not depend directly on inputs. Couple controller first, then plant (Gauss-Seidel): set the controller's inputs from the plant's outputs at t_k, step the controller, pass u to the plant, step the plant. A Jacobi master adds one sample of delay."
   author="hydro-pismc"
   version="0.1.0"
@@ -95,15 +95,6 @@
       <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
-  <TypeDefinitions>
-    <SimpleType name="ControlLaw">
-      <Enumeration>
-        <Item name="pismc_continuous" value="1" description="PISMC with the continuous switching function (25)"/>
-        <Item name="pismc_sign" value="2" description="PISMC with the sign function"/>
-        <Item name="ijc" value="3" description="Independent Joint Control baseline (eq. 26)"/>
-      </Enumeration>
-    </SimpleType>
-  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: always reported"/>
     <Category name="logStatusWarning" description="Warnings: gamma below the certificate's bounds, command at the valve limit"/>
@@ -212,8 +203,8 @@
     <ScalarVariable name="e[3]" valueReference="42" causality="output" variability="discrete" description="Link tracking error theta - theta_d at t_k, joint 3">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="law" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Control law: PISMC with the continuous switching function (25), PISMC with the sign function, or the IJC baseline">
-      <Enumeration declaredType="ControlLaw" start="1"/>
+    <ScalarVariable name="law" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Control law: 1 = pismc_continuous (PISMC with the continuous switching function (25)), 2 = pismc_sign (PISMC with the sign function), 3 = ijc (the Independent Joint Control baseline, eq. 26)">
+      <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="clip_per_component" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Clip each command component alone instead of the direction-preserving limit (shows the failure of MODEL.md 7.2)">
       <Boolean start="false"/>
@@ -227,34 +218,34 @@
     <ScalarVariable name="gamma_from_certificate" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="gamma = gamma_margin x the certificate's lower bounds; false: use gamma[i]">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="gamma[1]" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="Switching gain gamma1 (used when gamma_from_certificate is false)">
+    <ScalarVariable name="gamma[1]" valueReference="100" causality="parameter" variability="tunable" initial="exact" description="Switching gain gamma1 (used when gamma_from_certificate is false)">
       <Real unit="1" min="0.0" start="46.094"/>
     </ScalarVariable>
-    <ScalarVariable name="gamma[2]" valueReference="101" causality="parameter" variability="fixed" initial="exact" description="Switching gain gamma2 (used when gamma_from_certificate is false)">
+    <ScalarVariable name="gamma[2]" valueReference="101" causality="parameter" variability="tunable" initial="exact" description="Switching gain gamma2 (used when gamma_from_certificate is false)">
       <Real unit="1" min="0.0" start="43.607"/>
     </ScalarVariable>
-    <ScalarVariable name="gamma[3]" valueReference="102" causality="parameter" variability="fixed" initial="exact" description="Switching gain gamma3 (used when gamma_from_certificate is false)">
+    <ScalarVariable name="gamma[3]" valueReference="102" causality="parameter" variability="tunable" initial="exact" description="Switching gain gamma3 (used when gamma_from_certificate is false)">
       <Real unit="1" min="0.0" start="6.206"/>
     </ScalarVariable>
     <ScalarVariable name="gamma_margin" valueReference="103" causality="parameter" variability="fixed" initial="exact" description="Factor over the certificate's gamma bounds">
       <Real unit="1" min="0.0" start="1.1"/>
     </ScalarVariable>
-    <ScalarVariable name="delta0[1]" valueReference="104" causality="parameter" variability="fixed" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 1 (> 0)">
+    <ScalarVariable name="delta0[1]" valueReference="104" causality="parameter" variability="tunable" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 1 (> 0)">
       <Real unit="V" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="delta0[2]" valueReference="105" causality="parameter" variability="fixed" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 2 (> 0)">
+    <ScalarVariable name="delta0[2]" valueReference="105" causality="parameter" variability="tunable" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 2 (> 0)">
       <Real unit="V" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="delta0[3]" valueReference="106" causality="parameter" variability="fixed" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 3 (> 0)">
+    <ScalarVariable name="delta0[3]" valueReference="106" causality="parameter" variability="tunable" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 3 (> 0)">
       <Real unit="V" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="delta1[1]" valueReference="107" causality="parameter" variability="fixed" initial="exact" description="Error-dependent boundary-layer term delta1 of the continuous law, joint 1">
+    <ScalarVariable name="delta1[1]" valueReference="107" causality="parameter" variability="tunable" initial="exact" description="Error-dependent boundary-layer term delta1 of the continuous law, joint 1">
       <Real unit="V/rad" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="delta1[2]" valueReference="108" causality="parameter" variability="fixed" initial="exact" description="Error-dependent boundary-layer term delta1 of the continuous law, joint 2">
+    <ScalarVariable name="delta1[2]" valueReference="108" causality="parameter" variability="tunable" initial="exact" description="Error-dependent boundary-layer term delta1 of the continuous law, joint 2">
       <Real unit="V/rad" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="delta1[3]" valueReference="109" causality="parameter" variability="fixed" initial="exact" description="Error-dependent boundary-layer term delta1 of the continuous law, joint 3">
+    <ScalarVariable name="delta1[3]" valueReference="109" causality="parameter" variability="tunable" initial="exact" description="Error-dependent boundary-layer term delta1 of the continuous law, joint 3">
       <Real unit="V/rad" min="0.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="poles[1]" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="Closed-loop pole 1 of every joint's error dynamics (must be negative)">
@@ -418,6 +409,12 @@
     </ScalarVariable>
     <ScalarVariable name="gamma_certified" valueReference="5" causality="calculatedParameter" variability="fixed" description="The gamma in use exceed the certificate's bounds (a warning is logged when they do not)">
       <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="compensate_delay" valueReference="6" causality="parameter" variability="tunable" initial="exact" description="For masters that give the plant u one sample late (Jacobi: libcosim, Ecos, PyFMI's Master): doStep(t_k, h) outputs the command for the next interval, computed at the plant state predicted for t_k + h from the inputs at t_k, the command in force and the controller's own model. Leave false under a Gauss-Seidel master (controller first)">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="prediction_payload" valueReference="160" causality="parameter" variability="tunable" initial="exact" description="Payload of the model compensate_delay predicts with: the payload expected (the prediction is best when it is the payload held)">
+      <Real unit="kg" min="0.0" start="10.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

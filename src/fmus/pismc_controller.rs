@@ -4,6 +4,11 @@
 //! Sampled-data: `doStep(t_k, h)` samples the inputs at t_k, computes u_k and holds it (and σ, θd,
 //! e of that sample) over [t_k, t_k + h]. The design (K, C, the certificate, IJC gains) is made
 //! once at exitInitializationMode from the controller's own copy of the plant parameters.
+//!
+//! With `compensate_delay`, doStep(t_k, h) instead ends with the command for [t_k + h, t_k + 2h]:
+//! a Jacobi master hands the plant the controller's output one sample late, so the command the
+//! plant receives is computed for the interval it is applied over, at the state predicted for
+//! t_k + h ([`PismcController::predicted_state`], derived in docs/PismcController.html).
 
 use super::{parameter, set_parameter};
 use crate::control::{
@@ -26,7 +31,7 @@ use vars::{Boolean, Integer, Io, Outputs, Real};
 const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::GAMMA_LEN == 3);
 const _: () = assert!(vars::POLES_LEN == 3 && vars::JERKREF_LEN == 3 && vars::E_LEN == 3);
 
-/// The `ControlLaw` enumeration of the XML.
+/// The `law` Integer parameter of the XML: 1 pismc_continuous, 2 pismc_sign, 3 ijc.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Law {
     PismcContinuous = 1,
@@ -63,6 +68,8 @@ struct Design {
     /// 1/ng and 1/T (the move time): reciprocals the sample would otherwise divide by first.
     inv_ng: f64,
     move_rate: f64,
+    /// Kq of the nominal point: the prediction's flow gain.
+    kq: f64,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -74,6 +81,7 @@ pub struct PismcController {
     nominal_at_goal: bool,
     external_reference: bool,
     gamma_from_certificate: bool,
+    compensate_delay: bool,
     gamma: [f64; 3],
     gamma_margin: f64,
     delta0: [f64; 3],
@@ -84,6 +92,8 @@ pub struct PismcController {
     nominal_theta: [f64; 3],
     trajectory: SepticMove,
     ijc_payload: f64,
+    /// The payload of the model `compensate_delay` predicts with, kg.
+    prediction_payload: f64,
     /// Inputs: the plant's X (θm, ωm, θ̈m) and the optional external reference; held outputs of
     /// the last sample: u, σ, θd, e.
     io: Io,
@@ -138,11 +148,8 @@ impl PismcController {
         }
     }
 
-    /// One sample at `time`: the held outputs and the ξ advanced over `h`, or why the command
-    /// is not finite. It reads the model only, so a refused sample changes nothing.
-    fn sample(&self, design: &Design, time: f64, h: f64) -> Result<Sample, String> {
-        let ng = self.params.actuator.ng;
-        let r = self.reference(design, time);
+    /// The plant's X = [θm, θ̇m, θ̈m] per joint, as sampled at the inputs.
+    fn measured_state(&self) -> State9 {
         let (theta_m, omega_m, alpha_m) = (self.io.theta_m(), self.io.omega_m(), self.io.alpha_m());
         let mut x = State9::zeros();
         for i in 0..3 {
@@ -150,30 +157,110 @@ impl PismcController {
             x[3 * i + 1] = omega_m[i];
             x[3 * i + 2] = alpha_m[i];
         }
+        x
+    }
+
+    /// The law at state `x` and reference `r`: u and σ, advancing ξ by `h` (PISMC only).
+    fn command(
+        &self,
+        design: &Design,
+        x: &State9,
+        r: &Reference,
+        xi: &mut Vector3<f64>,
+        h: f64,
+    ) -> (Vector3<f64>, Vector3<f64>) {
         let x_d = desired_state_scaled(&r.theta, &r.omega, &r.alpha, design.inv_ng);
         let jerk_m = r.jerk * design.inv_ng;
-        let mut xi = Vector3::from(self.xi);
-        let (u, sigma) = match self.law {
+        match self.law {
             Law::PismcContinuous | Law::PismcSign => {
-                let out =
-                    pismc_sample(&design.pismc, &self.tuning(), &mut xi, &x, &x_d, &jerk_m, h);
+                let out = pismc_sample(&design.pismc, &self.tuning(), xi, x, &x_d, &jerk_m, h);
                 (out.u, out.sigma)
             }
             Law::Ijc => {
                 let per_joint =
                     |v: &State9| core::array::from_fn(|i| [v[3 * i], v[3 * i + 1], v[3 * i + 2]]);
                 let u = design.ijc.sample(
-                    &per_joint(&x),
+                    &per_joint(x),
                     &per_joint(&x_d),
                     &jerk_m,
                     self.params.actuator.u_max,
                 );
                 (u, Vector3::zeros())
             }
+        }
+    }
+
+    /// X̂(t_k + h) from X(t_k) with the command `u` held over the interval: the θm, θ̇m, θ̈m
+    /// chain integrated exactly for a jerk held at θ⃛m = A₃(θ_k) X_k + B₃(θ_k) u, the §7.1 model
+    /// re-evaluated at the measured pose (nominal payload and Kq). At the pose, B₃ is what sets
+    /// the one-sample response to u; the fixed nominal B̄ is off 3–13× along the move.
+    /// `None` if the model is singular at this pose.
+    fn predicted_state(
+        &self,
+        design: &Design,
+        x: &State9,
+        u: &Vector3<f64>,
+        h: f64,
+    ) -> Option<State9> {
+        let ng = self.params.actuator.ng;
+        let theta = Vector3::from_fn(|i, _| ng * x[3 * i]);
+        let model = JerkModel::at(&self.params, self.prediction_payload, &theta, design.kq)?;
+        let jerk = model.a3 * x + model.b3 * u;
+        let mut next = State9::zeros();
+        for i in 0..3 {
+            let (p, v, a, j) = (x[3 * i], x[3 * i + 1], x[3 * i + 2], jerk[i]);
+            next[3 * i] = p + h * (v + h * (a / 2.0 + h * j / 6.0));
+            next[3 * i + 1] = v + h * (a + h * j / 2.0);
+            next[3 * i + 2] = a + h * j;
+        }
+        Some(next)
+    }
+
+    /// The reference at t_k + h: the built-in move evaluated there, or an external reference
+    /// extrapolated by its own derivatives (the jerk held).
+    fn reference_ahead(&self, design: &Design, time: f64, h: f64, now: &Reference) -> Reference {
+        if self.external_reference {
+            Reference {
+                theta: now.theta + (now.omega + (now.alpha / 2.0 + now.jerk * (h / 6.0)) * h) * h,
+                omega: now.omega + (now.alpha + now.jerk * (h / 2.0)) * h,
+                alpha: now.alpha + now.jerk * h,
+                jerk: now.jerk,
+            }
+        } else {
+            self.trajectory.at_rate(time + h, design.move_rate)
+        }
+    }
+
+    /// One sample at `time`: the held outputs and the ξ advanced over `h`, or why the command
+    /// is not finite. It reads the model only, so a refused sample changes nothing.
+    ///
+    /// With `ahead`, the command (and σ) are those for t_k + h at the predicted state, computed
+    /// after ξ has advanced on the measured Z_k; θd and e stay those measured at t_k.
+    fn sample(&self, design: &Design, time: f64, h: f64, ahead: bool) -> Result<Sample, String> {
+        let ng = self.params.actuator.ng;
+        let r = self.reference(design, time);
+        let x = self.measured_state();
+        let mut xi = Vector3::from(self.xi);
+        let (u, sigma) = if ahead {
+            let u_now = Vector3::from(self.io.u());
+            let x_next = self
+                .predicted_state(design, &x, &u_now, h)
+                .ok_or_else(|| format!("the prediction model is singular at t = {time}"))?;
+            if self.law != Law::Ijc {
+                let x_d = desired_state_scaled(&r.theta, &r.omega, &r.alpha, design.inv_ng);
+                xi += design.pismc.integral_rate * (x - x_d) * h;
+            }
+            let r_next = self.reference_ahead(design, time, h, &r);
+            self.command(design, &x_next, &r_next, &mut xi, 0.0)
+        } else {
+            self.command(design, &x, &r, &mut xi, h)
         };
+        let theta_m = self.io.theta_m();
         if !(u.iter().chain(xi.iter()).all(|v| v.is_finite())) {
             return Err(format!(
-                "the command is not finite at t = {time} (inputs theta_m = {theta_m:?}, omega_m = {omega_m:?}, alpha_m = {alpha_m:?})"
+                "the command is not finite at t = {time} (inputs theta_m = {theta_m:?}, omega_m = {:?}, alpha_m = {:?})",
+                self.io.omega_m(),
+                self.io.alpha_m()
             ));
         }
         Ok(Sample {
@@ -240,6 +327,7 @@ impl PismcController {
             certificate,
             inv_ng: 1.0 / p.actuator.ng,
             move_rate: 1.0 / self.trajectory.move_time,
+            kq: flow_gain_at(p, 0.0),
         })
     }
 }
@@ -255,6 +343,7 @@ impl FmuModel for PismcController {
             nominal_at_goal: true,
             external_reference: false,
             gamma_from_certificate: true,
+            compensate_delay: false,
             gamma: [0.0; 3],
             gamma_margin: 1.1,
             delta0: [2.0; 3],
@@ -265,6 +354,7 @@ impl FmuModel for PismcController {
             nominal_theta: SepticMove::default().goal,
             trajectory: SepticMove::default(),
             ijc_payload: 5.0,
+            prediction_payload: 10.0,
             io: Io::default(),
             xi: [0.0; 3],
             design: None,
@@ -289,6 +379,7 @@ impl FmuModel for PismcController {
             Real::ThetaGoal(i) => self.trajectory.goal[i],
             Real::MoveTime => self.trajectory.move_time,
             Real::IjcPayload => self.ijc_payload,
+            Real::PredictionPayload => self.prediction_payload,
             Real::Alpha => cert().map_or(0.0, |c| c.alpha),
             Real::BetaS => cert().map_or(0.0, |c| c.beta_s),
             Real::GammaMin(i) => cert().map_or(0.0, |c| c.gamma_min[i]),
@@ -314,6 +405,7 @@ impl FmuModel for PismcController {
             Real::ThetaGoal(i) => &mut self.trajectory.goal[i],
             Real::MoveTime => &mut self.trajectory.move_time,
             Real::IjcPayload => &mut self.ijc_payload,
+            Real::PredictionPayload => &mut self.prediction_payload,
             PHYSICAL_PARAMETERS!() => {
                 return set_parameter(&mut self.params, vars::real_name(vr), value)
             }
@@ -347,6 +439,7 @@ impl FmuModel for PismcController {
             Boolean::ExternalReference => self.external_reference,
             Boolean::GammaFromCertificate => self.gamma_from_certificate,
             Boolean::GammaCertified => self.gamma_certified,
+            Boolean::CompensateDelay => self.compensate_delay,
         })
     }
 
@@ -356,6 +449,7 @@ impl FmuModel for PismcController {
             Some(Boolean::NominalAtGoal) => &mut self.nominal_at_goal,
             Some(Boolean::ExternalReference) => &mut self.external_reference,
             Some(Boolean::GammaFromCertificate) => &mut self.gamma_from_certificate,
+            Some(Boolean::CompensateDelay) => &mut self.compensate_delay,
             Some(Boolean::GammaCertified) | None => return,
         };
         *slot = value;
@@ -403,7 +497,7 @@ impl FmuModel for PismcController {
         }
         self.xi = [0.0; 3];
         // The outputs before the first step: the sample at t0, without advancing ξ.
-        let first = self.sample(&design, start_time, 0.0)?;
+        let first = self.sample(&design, start_time, 0.0, false)?;
         self.publish(&first);
         self.design = Some(design);
         Ok(())
@@ -415,7 +509,7 @@ impl FmuModel for PismcController {
             .design
             .as_ref()
             .ok_or("no design (exitInitializationMode did not run)")?;
-        let sample = self.sample(design, time, h)?;
+        let sample = self.sample(design, time, h, self.compensate_delay)?;
         self.publish(&sample);
         self.xi = sample.xi;
         Ok(())
