@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HydraulicManipulator"
-  guid="{eb5c0f8e-e3d3-3bd5-09ad-2f03d4daff4d}"
+  guid="{e0a07567-500d-4352-604c-068e9f9134ab}"
   description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u)."
   author="hydro-pismc"
   version="0.1.0"
@@ -167,7 +167,7 @@
     <ScalarVariable name="tau[3]" valueReference="31" causality="output" variability="continuous" description="Link-side joint torque T = M(theta) theta'' + c + g, joint 3">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="payload" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="Payload mp: end effector and load as a point mass at the wrist">
+    <ScalarVariable name="payload" valueReference="100" causality="parameter" variability="tunable" initial="exact" description="Payload mp: end effector and load as a point mass at the wrist. Tunable: a grasp or release between steps keeps theta, omega, p_L and changes alpha_m and tau at once">
       <Real unit="kg" min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="theta0[1]" valueReference="101" causality="parameter" variability="fixed" initial="exact" description="Initial link angle of joint 1; the arm starts at rest in equilibrium">

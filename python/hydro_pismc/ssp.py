@@ -1,6 +1,7 @@
 """The closed loop as an SSP 1.0 archive (System Structure and Parameterization).
 
-    PYTHONPATH=python .venv/bin/python -m hydro_pismc.ssp --out dist/HydraulicPismc.ssp [--payload 10]
+    PYTHONPATH=python .venv/bin/python -m hydro_pismc.ssp --out dist/HydraulicPismc.ssp [--payload 10] \
+        [--law ijc] [--compensate-delay]
 
 ``HydraulicPismc.ssp`` is a zip with
 
@@ -9,15 +10,16 @@
   Each component lists every input and output of its FMU as a connector (same name, kind =
   causality, type = the FMU's type), plus the parameters the parameter set binds. The connections
   join connectors by name: ``theta_m[i]``, ``omega_m[i]``, ``alpha_m[i]`` plant → controller and
-  ``u[i]`` controller → plant. A parameter set binds ``payload`` on the plant (10 kg by default);
-  ``--law`` other than the default (pismc_continuous) adds a binding of the controller's ``law``
-  (an Enumeration: libcosim's SSP parser aborts on Enumerations, so the default archive has
-  none). DefaultExperiment: 0 … 4 s.
+  ``u[i]`` controller → plant. A parameter set binds ``payload`` on the plant (10 kg by default)
+  and one binds the controller's ``law`` (an Integer: 1 pismc_continuous, 2 pismc_sign, 3 ijc)
+  and ``compensate_delay`` (false by default; true for a Jacobi master such as libcosim).
+  DefaultExperiment: 0 … 4 s.
 - ``resources/``: the two packaged FMUs, byte for byte as in ``dist/``.
 
 Note for SSP masters: the controller is sampled-data and should step before the plant
 (Gauss–Seidel, MODEL.md §8); SSP 1.0 has no way to say so, and a Jacobi master (fmpy's SSP
-simulation, libcosim) adds one sample of delay. The archive is deterministic (same inputs, same
+simulation, libcosim) adds one sample of delay, which ``--compensate-delay`` makes the controller
+compensate. The archive is deterministic (same inputs, same
 bytes) like the FMUs.
 """
 
@@ -41,9 +43,7 @@ JOINTS = (1, 2, 3)
 # (from component, to component, connector names): the closed loop, by name.
 CONNECTIONS = [("plant", "controller", [f"{b}[{i}]" for b in ("theta_m", "omega_m", "alpha_m") for i in JOINTS]),
                ("controller", "plant", [f"u[{i}]" for i in JOINTS])]
-DEFAULT_LAW = "pismc_continuous"  # the controller FMU's start value of law
-SSP_TYPE = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean", "String": "String",
-            "Enumeration": "Enumeration"}
+SSP_TYPE = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean", "String": "String"}
 
 
 def _md_of(fmu: Path) -> mdx.ModelDescription:
@@ -51,23 +51,11 @@ def _md_of(fmu: Path) -> mdx.ModelDescription:
         return mdx.parse(zf.read("modelDescription.xml"))
 
 
-def enumerations(fmu: Path) -> tuple[dict[str, str], dict[str, list[tuple[str, int]]]]:
-    """({variable name: declaredType} of the Enumeration variables, {type: [(item, value)]})."""
-    from lxml import etree
-
-    with zipfile.ZipFile(fmu) as zf:
-        root = etree.fromstring(zf.read("modelDescription.xml"))
-    declared = {sv.get("name"): sv.find("Enumeration").get("declaredType")
-                for sv in root.iter("ScalarVariable") if sv.find("Enumeration") is not None}
-    types = {st.get("name"): [(i.get("name"), int(i.get("value"))) for i in st.iter("Item")]
-             for st in root.iter("SimpleType") if st.find("Enumeration") is not None}
-    return declared, types
-
-
-def _connector(v: mdx.Variable, declared: dict[str, str]) -> str:
+def _connector(v: mdx.Variable) -> str:
     kind = v.causality  # input / output / parameter map one to one onto SSP connector kinds
-    t = SSP_TYPE[v.type]
-    inner = f"<ssc:{t} name={quoteattr(declared[v.name])}/>" if t == "Enumeration" else f"<ssc:{t}/>"
+    # No Enumerations: libcosim's SSP parser aborts on them ("Don't know how to handle
+    # Enumeration type"), which is why the controller's law is an Integer.
+    inner = f"<ssc:{SSP_TYPE[v.type]}/>"
     desc = f" description={quoteattr(v.description)}" if v.description else ""
     return f"          <ssd:Connector name={quoteattr(v.name)} kind={quoteattr(kind)}{desc}>{inner}</ssd:Connector>"
 
@@ -75,8 +63,6 @@ def _connector(v: mdx.Variable, declared: dict[str, str]) -> str:
 def _parameter(v: mdx.Variable, value) -> str:
     if v.type == "Real":
         inner = f'<ssv:Real value="{float(value)!r}"/>'
-    elif v.type == "Enumeration":
-        inner = f"<ssv:Enumeration value={quoteattr(str(value))}/>"
     elif v.type == "Integer":
         inner = f'<ssv:Integer value="{int(value)}"/>'
     elif v.type == "Boolean":
@@ -86,15 +72,15 @@ def _parameter(v: mdx.Variable, value) -> str:
     return f"                  <ssv:Parameter name={quoteattr(v.name)}>{inner}</ssv:Parameter>"
 
 
-def _component(name: str, fmu_name: str, md: mdx.ModelDescription, params: dict, declared: dict) -> str:
-    connectors = [_connector(v, declared) for v in md.variables if v.causality in ("input", "output")]
-    connectors += [_connector(md.variable(p), declared) for p in params]
+def _component(name: str, fmu_name: str, md: mdx.ModelDescription, params: dict) -> str:
+    connectors = [_connector(v) for v in md.variables if v.causality in ("input", "output")]
+    connectors += [_connector(md.variable(p)) for p in params]
     out = [f'      <ssd:Component name="{name}" type="application/x-fmu-sharedlibrary" '
            f'source="resources/{fmu_name}">',
            "        <ssd:Connectors>", *connectors, "        </ssd:Connectors>"]
     if params:
         values = [_parameter(md.variable(p), v) for p, v in params.items()]
-        label = ", ".join(f"{p} = {v}" for p, v in params.items())
+        label = ", ".join(f"{p} = {str(v).lower() if isinstance(v, bool) else v}" for p, v in params.items())
         out += ["        <ssd:ParameterBindings>",
                 "          <ssd:ParameterBinding>",
                 "            <ssd:ParameterValues>",
@@ -109,7 +95,7 @@ def _component(name: str, fmu_name: str, md: mdx.ModelDescription, params: dict,
 
 
 def system_structure(plant: mdx.ModelDescription, ctrl: mdx.ModelDescription, payload: float, law: str,
-                     plant_file: str, ctrl_file: str, declared: dict, enum_types: dict,
+                     plant_file: str, ctrl_file: str, compensate_delay: bool = False,
                      stop_time: float = 4.0) -> str:
     """The SystemStructure.ssd text."""
     for src, dst, names in CONNECTIONS:
@@ -118,15 +104,7 @@ def system_structure(plant: mdx.ModelDescription, ctrl: mdx.ModelDescription, pa
             b = (plant if dst == "plant" else ctrl).variable(n)
             if (a.causality, b.causality) != ("output", "input") or a.type != b.type:
                 raise ValueError(f"{src}.{n} ({a.causality} {a.type}) cannot feed {dst}.{n} ({b.causality} {b.type})")
-    # The law is bound only when it is not the FMU's default: libcosim's SSP parser aborts on any
-    # Enumeration ("Don't know how to handle Enumeration type"), so the default archive has none.
-    ctrl_params = {} if law == DEFAULT_LAW else {"law": law}
-    enums = ""
-    if ctrl_params:
-        law_type = declared["law"]
-        items = "\n".join(f'      <ssc:Item name={quoteattr(n)} value="{v}"/>' for n, v in enum_types[law_type])
-        enums = (f"\n  <ssd:Enumerations>\n    <ssc:Enumeration name={quoteattr(law_type)}>\n{items}\n"
-                 "    </ssc:Enumeration>\n  </ssd:Enumerations>")
+    ctrl_params = {"law": LAWS[law], "compensate_delay": bool(compensate_delay)}
     connections = "\n".join(
         f'      <ssd:Connection startElement="{s}" startConnector="{n}" endElement="{d}" endConnector="{n}"/>'
         for s, d, names in CONNECTIONS for n in names
@@ -142,13 +120,13 @@ def system_structure(plant: mdx.ModelDescription, ctrl: mdx.ModelDescription, pa
         "commands the servo valves u. Step the controller before the plant (Gauss-Seidel); a Jacobi "
         "master adds one sample of delay.")}>
     <ssd:Elements>
-{_component("plant", plant_file, plant, {"payload": payload}, declared)}
-{_component("controller", ctrl_file, ctrl, ctrl_params, declared)}
+{_component("plant", plant_file, plant, {"payload": payload})}
+{_component("controller", ctrl_file, ctrl, ctrl_params)}
     </ssd:Elements>
     <ssd:Connections>
 {connections}
     </ssd:Connections>
-  </ssd:System>{enums}
+  </ssd:System>
   <ssd:DefaultExperiment startTime="0.0" stopTime="{stop_time!r}"/>
 </ssd:SystemStructureDescription>
 """
@@ -156,13 +134,12 @@ def system_structure(plant: mdx.ModelDescription, ctrl: mdx.ModelDescription, pa
 
 def build(out: str | Path, plant_fmu: str | Path = DIST / "HydraulicManipulator.fmu",
           controller_fmu: str | Path = DIST / "PismcController.fmu", payload: float = 10.0,
-          law: str = "pismc_continuous") -> Path:
+          law: str = "pismc_continuous", compensate_delay: bool = False) -> Path:
     if law not in LAWS:
         raise ValueError(f"law must be one of {sorted(LAWS)}")
     plant_fmu, controller_fmu, out = Path(plant_fmu), Path(controller_fmu), Path(out)
-    declared, enum_types = enumerations(controller_fmu)
     ssd = system_structure(_md_of(plant_fmu), _md_of(controller_fmu), payload, law,
-                           plant_fmu.name, controller_fmu.name, declared, enum_types)
+                           plant_fmu.name, controller_fmu.name, compensate_delay)
     out.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="hydro_pismc_ssp_") as tmp:
         stage = Path(tmp)
@@ -174,6 +151,25 @@ def build(out: str | Path, plant_fmu: str | Path = DIST / "HydraulicManipulator.
     return out
 
 
+def fmpy_parameter_set(archive: str | Path):
+    """The archive's parameter bindings as one fmpy ``ParameterSet`` for ``simulate_ssp``.
+
+    fmpy's SSP simulation does not apply the bindings inside the archive, only a parameter set it
+    is given, by component-qualified name (``controller.law``); and it reads a Boolean's text as
+    true unless it is 0, so the values are converted to their types here."""
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+
+    convert = {"Real": float, "Integer": int, "Boolean": lambda v: 1 if str(v).lower() in ("true", "1") else 0,
+               "String": str}
+    out = []
+    for comp in read_ssd(str(archive)).system.elements:
+        for binding in comp.parameterBindings:
+            for ps in binding.parameterValues:
+                out += [Parameter(name=f"{comp.name}.{p.name}", type=p.type, value=convert[p.type](p.value))
+                        for p in ps.parameters]
+    return ParameterSet(name="bindings", parameters=out)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", type=Path, default=DIST / "HydraulicPismc.ssp")
@@ -181,8 +177,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--controller", type=Path, default=DIST / "PismcController.fmu")
     ap.add_argument("--payload", type=float, default=10.0)
     ap.add_argument("--law", choices=sorted(LAWS), default="pismc_continuous")
+    ap.add_argument("--compensate-delay", action="store_true",
+                    help="for Jacobi masters (libcosim): the controller compensates their one-sample delay")
     args = ap.parse_args(argv)
-    path = build(args.out, args.plant, args.controller, args.payload, args.law)
+    path = build(args.out, args.plant, args.controller, args.payload, args.law, args.compensate_delay)
     print(f"[ssp] wrote {path} ({path.stat().st_size} bytes)")
     return 0
 

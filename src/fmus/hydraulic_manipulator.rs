@@ -3,6 +3,10 @@
 //! Outputs are functions of the state only (no direct feedthrough from `u`), so they are computed
 //! once at initialization and after every step (one arm evaluation) and held in the generated
 //! `Io` block until the next one; fmi2GetReal reads them there.
+//!
+//! `payload` is tunable (a grasp or a release between steps): the state θm, ωm, PL is kept, so
+//! θ, θ̇ and PL stay continuous, and the held θ̈m and T are recomputed at once for the new mass
+//! (the same PL now accelerates a different inertia against a different gravity load).
 
 use super::{parameter, set_parameter};
 use crate::fmi::logging::Message;
@@ -131,7 +135,16 @@ impl FmuModel for HydraulicManipulator {
         match var {
             Real::Theta0(i) => self.theta0[i] = value,
             Real::IntegratorMaxStep => self.max_step = value,
-            Real::Payload | PHYSICAL_PARAMETERS!() => {
+            Real::Payload => {
+                set_parameter(&mut self.plant.params, vars::real_name(vr), value);
+                // Each step rebuilds its dynamics from the parameters; the held outputs of the
+                // current state must follow now, or the next step would start from a θ̈m
+                // of the old mass.
+                let (alpha_m, tau) =
+                    motor_acceleration_and_link_torque(&self.plant.params, &self.plant.state);
+                self.publish(alpha_m, tau);
+            }
+            PHYSICAL_PARAMETERS!() => {
                 set_parameter(&mut self.plant.params, vars::real_name(vr), value)
             }
         }

@@ -272,6 +272,18 @@ impl PismcController {
         })
     }
 
+    /// γ in use and whether it is certified, from the design's bounds. Re-run when a tunable γ
+    /// changes in stepComplete: the bounds stay, only the gains move.
+    fn refresh_gamma(&mut self, cert: &Certificate) {
+        self.gamma_effective = if self.gamma_from_certificate {
+            cert.gamma_min.map(|g| self.gamma_margin * g)
+        } else {
+            self.gamma
+        };
+        self.gamma_certified =
+            cert.beta_s < 1.0 && (0..3).all(|i| self.gamma_effective[i] > cert.gamma_min[i]);
+    }
+
     /// Checks the parameters as a design and computes it (§7.1–7.4).
     fn design(&self) -> Result<Design, String> {
         for i in 0..3 {
@@ -413,6 +425,12 @@ impl FmuModel for PismcController {
             Real::Alpha | Real::BetaS | Real::GammaMin(_) | Real::GammaEffective(_) => return,
         };
         *slot = value;
+        // γ is tunable: after initialization a new γ takes effect from the next doStep.
+        if matches!(var, Real::Gamma(_)) {
+            if let Some(cert) = self.design.as_ref().map(|d| d.certificate) {
+                self.refresh_gamma(&cert);
+            }
+        }
     }
 
     fn get_integer(&self, vr: u32) -> Option<i32> {
@@ -457,6 +475,13 @@ impl FmuModel for PismcController {
 
     #[inline]
     fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
+        // δ0 is tunable, so its rule must hold when it is set, not only at the design.
+        if let Some(Real::Delta0(i)) = Real::from_value_reference(vr) {
+            if value <= 0.0 {
+                return Err(format!("delta0[{}] = {value} must be > 0", i + 1));
+            }
+            return Ok(());
+        }
         // Only physical parameters have a rule beyond [min, max]: the rest skip the name match.
         if !matches!(Real::from_value_reference(vr), Some(PHYSICAL_PARAMETERS!())) {
             return Ok(());
@@ -471,13 +496,7 @@ impl FmuModel for PismcController {
     fn initialize(&mut self, start_time: f64, log: &Logger) -> Result<(), String> {
         let design = self.design()?;
         let cert = design.certificate;
-        self.gamma_effective = if self.gamma_from_certificate {
-            cert.gamma_min.map(|g| self.gamma_margin * g)
-        } else {
-            self.gamma
-        };
-        self.gamma_certified =
-            cert.beta_s < 1.0 && (0..3).all(|i| self.gamma_effective[i] > cert.gamma_min[i]);
+        self.refresh_gamma(&cert);
         log.log(&Message::event(format!(
             "certificate: alpha = {:.4}, beta_s = {:.4}, gamma bounds = [{:.3}, {:.3}, {:.3}], gamma in use = [{:.3}, {:.3}, {:.3}]",
             cert.alpha,

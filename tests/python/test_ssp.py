@@ -73,14 +73,17 @@ def test_fmpy_reads_it_and_it_matches_the_fmus(archive, fmus):
     assert mds["plant"].variable("payload").causality == "parameter"
 
 
-def test_law_binding_is_an_enumeration(fmus, tmp_path):
+def test_the_controller_binding_sets_law_as_an_integer(fmus, tmp_path):
     from fmpy.ssp.ssd import read_ssd
 
-    path = ssp.build(tmp_path / "ijc.ssp", *fmus, payload=0.0, law="ijc")
+    path = ssp.build(tmp_path / "ijc.ssp", *fmus, payload=0.0, law="ijc", compensate_delay=True)
     ssd = read_ssd(str(path))
     ctrl = next(c for c in ssd.system.elements if c.name == "controller")
-    ((p,),) = [ps.parameters for b in ctrl.parameterBindings for ps in b.parameterValues]
-    assert (p.name, p.type, p.value) == ("law", "Enumeration", "ijc")
+    (params,) = [ps.parameters for b in ctrl.parameterBindings for ps in b.parameterValues]
+    assert [(p.name, p.type, p.value) for p in params] == [("law", "Integer", "3"), ("compensate_delay", "Boolean", "true")]
+    # No Enumeration anywhere: libcosim's SSP parser aborts on them.
+    with zipfile.ZipFile(path) as zf:
+        assert b"Enumeration" not in zf.read("SystemStructure.ssd")
 
 
 def test_archive_is_deterministic(fmus, archive, tmp_path):
@@ -94,6 +97,43 @@ def test_fmpy_simulates_it(archive):
     r = simulate_ssp(str(archive), stop_time=0.05, step_size=1e-4)
     assert len(r) == 500 and "controller.e[2]" in r.dtype.names
     assert np.all(np.isfinite(r["controller.u[1]"]))
+
+
+def _libcosim_max_error(archive, steps):
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    log_output_level(CosimLogLevel.ERROR)
+    ex = CosimExecution.from_ssp_file(str(archive), step_size=100_000)
+    idx = {s.name.decode(): s.index for s in ex.slave_infos()}
+    cv = {v.name.decode(): v.reference for v in ex.slave_variables(idx["controller"])}
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    e_vr = [cv[f"e[{j}]"] for j in (1, 2, 3)]
+    worst = np.zeros(3)
+    for _ in range(steps):
+        assert ex.step(1)
+        worst = np.maximum(worst, np.degrees(np.abs(obs.last_real_values(idx["controller"], e_vr))))
+    return worst
+
+
+def test_the_archive_sets_the_law_in_libcosim_and_fmpy(fmus, tmp_path):
+    """law = 3 (IJC) from the archive's binding: both tools run IJC, whose gravity sag at 10 kg is
+    degrees where PISMC's error is a fraction of one (MODEL.md §8), and agree with this project's
+    Jacobi master running IJC."""
+    from fmpy.ssp.simulation import simulate_ssp
+
+    path = ssp.build(tmp_path / "ijc.ssp", *fmus, payload=10.0, law="ijc")
+    own = np.array(metrics(run(*fmus, Scenario(law="ijc", payload=10.0, t_end=1.0, master="jacobi")))["max_error_deg"])
+    assert np.all(own[1:] > 2.0), own  # IJC, not PISMC (0.19 / 0.35 deg)
+    worst = _libcosim_max_error(path, 10_000)
+    print(f"IJC from SSP, 1 s: libcosim {worst}, own Jacobi {own}")
+    assert worst == pytest.approx(own, rel=0.05)
+    r = simulate_ssp(str(path), stop_time=1.0, step_size=1e-4, parameter_set=ssp.fmpy_parameter_set(path))
+    fmpy_worst = np.degrees(np.abs(np.column_stack([r[f"controller.e[{j}]"] for j in (1, 2, 3)]))).max(axis=0)
+    print(f"IJC from SSP, 1 s: fmpy {fmpy_worst}")
+    assert fmpy_worst == pytest.approx(own, rel=0.05)
 
 
 def test_libcosim_runs_it(archive, fmus):
