@@ -49,10 +49,16 @@ class Scenario:
     #: Extra start values by variable name, e.g. {"beta_e": 5e8} for the plant.
     plant: dict = field(default_factory=dict)
     controller: dict = field(default_factory=dict)
+    #: Tunable parameters changed during the run: (t, "plant" or "controller", {name: value}),
+    #: set in stepComplete at the communication point t, before the outputs of t are read
+    #: (e.g. (1.0, "plant", {"payload": 10.0}): a grasp at t = 1 s).
+    changes: tuple = ()
+    #: A short tag for names and labels when ``changes`` is not empty.
+    tag: str = ""
 
     @property
     def name(self) -> str:
-        return f"{self.law}_{self.payload:g}kg"
+        return f"{self.law}_{self.payload:g}kg" + (f"_{self.tag}" if self.tag else "")
 
 
 @dataclass
@@ -121,6 +127,11 @@ def run(
         plant_in = _Arrays(plant, [f"u[{i}]" for i in JOINTS])
         ps, cs = plant.slave, ctrl.slave
         pc, cc = ps.component, cs.component
+        changes: dict[int, list] = {}
+        for t_change, unit, values in scenario.changes:
+            if unit not in ("plant", "controller"):
+                raise ValueError(f"a change names 'plant' or 'controller', not {unit!r}")
+            changes.setdefault(int(round(t_change / h)), []).append((plant if unit == "plant" else ctrl, values))
 
         # NaN-filled (every page touched) before the clock starts, as the native runner does:
         # the kernel's first-touch page faults are then in neither side's loop time.
@@ -133,6 +144,8 @@ def run(
         for k in range(n):
             t = k * h
             c0 = clock()
+            for unit, values in changes.get(k, ()):
+                unit.set(values)
             ps.fmi2GetReal(pc, plant_out.vr, plant_out.n, plant_out.value)
             ctypes.memmove(ctrl_in.value, plant_out.value, ctypes.sizeof(ctrl_in.value))
             if scenario.master == "jacobi":

@@ -3,9 +3,13 @@ switching, as figures and a summary table.
 
     python -m hydro_pismc.study --out out
 
-writes out/fig1_desired_trajectory.png … out/fig5_continuous_errors_10kg.png, out/summary.md and
+writes out/fig1_desired_trajectory.png … out/fig6_pick_and_place.png, out/summary.md and
 out/summary.csv (max, RMS and final |θ − θd| per joint, total variation of u per second, time at
 the valve limit), plus one CSV trace per scenario in out/runs/.
+
+Pick and place: the arm starts empty and grasps 10 kg at t = 1 s, during the move (the plant's
+tunable ``payload`` set in stepComplete); the controllers keep their design (PISMC's nominal model
+at 10 kg, IJC's at 5 kg). Jacobi with ``compensate_delay``: the one-sample delay compensated.
 """
 
 from __future__ import annotations
@@ -18,6 +22,9 @@ from pathlib import Path
 from . import figures
 from .cosim import Scenario, metrics, run, write_csv
 
+#: The grasp of the pick-and-place scenario: 0 → 10 kg at t = 1 s.
+PICK = ((1.0, "plant", {"payload": 10.0}),)
+
 SCENARIOS = [
     Scenario(law="pismc_continuous", payload=0.0),
     Scenario(law="pismc_continuous", payload=10.0),
@@ -26,6 +33,10 @@ SCENARIOS = [
     Scenario(law="ijc", payload=0.0),
     Scenario(law="ijc", payload=10.0),
     Scenario(law="pismc_continuous", payload=10.0, master="jacobi"),
+    Scenario(law="pismc_continuous", payload=10.0, master="jacobi", controller={"compensate_delay": True},
+             tag="compensated"),
+    Scenario(law="pismc_continuous", payload=0.0, changes=PICK, tag="pick"),
+    Scenario(law="ijc", payload=0.0, changes=PICK, tag="pick"),
 ]
 
 COLUMNS = ("max_error_deg", "rms_error_deg", "final_error_deg", "tv_u_per_s", "time_at_limit_s")
@@ -33,16 +44,20 @@ COLUMNS = ("max_error_deg", "rms_error_deg", "final_error_deg", "tv_u_per_s", "t
 
 def label(sc: Scenario) -> str:
     master = "" if sc.master == "gauss-seidel" else f", {sc.master}"
-    return f"{sc.law}, {sc.payload:g} kg{master}"
+    if sc.tag == "pick":
+        return f"{sc.law}, pick and place (0 → 10 kg at 1 s){master}"
+    tag = f" ({sc.tag})" if sc.tag else ""
+    return f"{sc.law}, {sc.payload:g} kg{master}{tag}"
 
 
 def write_summary(rows: list[tuple[Scenario, dict, float]], out: Path) -> None:
     with (out / "summary.csv").open("w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["law", "payload_kg", "master", "joint", *COLUMNS, "wall_time_s"])
+        w.writerow(["law", "payload_kg", "master", "variant", "joint", *COLUMNS, "wall_time_s"])
         for sc, m, wall in rows:
             for j in range(3):
-                w.writerow([sc.law, sc.payload, sc.master, j + 1, *(f"{m[c][j]:.6g}" for c in COLUMNS), f"{wall:.2f}"])
+                w.writerow([sc.law, sc.payload, sc.master, sc.tag, j + 1, *(f"{m[c][j]:.6g}" for c in COLUMNS),
+                            f"{wall:.2f}"])
     lines = [
         "# Closed-loop study (MODEL.md §8): default move, h = 1e-4 s, 4 s",
         "",
@@ -70,10 +85,10 @@ def main(argv: list[str] | None = None) -> int:
     for sc in SCENARIOS:
         print(f"[study] {label(sc)}", file=sys.stderr)
         r = run(args.plant, args.controller, sc, progress=True)
-        results[(sc.law, sc.payload, sc.master)] = r
+        results[(sc.name, sc.master)] = r
         write_csv(r, out / "runs" / f"{sc.name}_{sc.master}.csv")
         rows.append((sc, metrics(r), r.wall_time_s))
-    gs = lambda law, mp: results[(law, mp, "gauss-seidel")]  # noqa: E731
+    gs = lambda law, mp: results[(f"{law}_{mp:g}kg", "gauss-seidel")]  # noqa: E731
     figures.desired_trajectory(gs("pismc_continuous", 0.0), out / "fig1_desired_trajectory.png")
     figures.errors(
         [("PISMC (continuous)", gs("pismc_continuous", 0.0)), ("IJC", gs("ijc", 0.0))],
@@ -92,9 +107,16 @@ def main(argv: list[str] | None = None) -> int:
     )
     figures.errors(
         [("continuous, Gauss–Seidel", gs("pismc_continuous", 10.0)),
-         ("continuous, Jacobi (one sample delay)", results[("pismc_continuous", 10.0, "jacobi")])],
+         ("continuous, Jacobi (one sample delay)", results[("pismc_continuous_10kg", "jacobi")]),
+         ("continuous, Jacobi, compensate_delay", results[("pismc_continuous_10kg_compensated", "jacobi")])],
         "Fig. 5 — joint errors with the continuous function, 10 kg",
         out / "fig5_continuous_errors_10kg.png",
+    )
+    figures.errors(
+        [("PISMC (continuous)", results[("pismc_continuous_0kg_pick", "gauss-seidel")]),
+         ("IJC", results[("ijc_0kg_pick", "gauss-seidel")])],
+        "Fig. 6 — pick and place: 10 kg grasped at t = 1 s, PISMC vs IJC",
+        out / "fig6_pick_and_place.png",
     )
     write_summary(rows, out)
     print((out / "summary.md").read_text(encoding="utf-8"))

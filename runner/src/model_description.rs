@@ -125,7 +125,7 @@ mod tests {
     }
 
     #[test]
-    fn reads_the_controller_enumeration_as_integer() {
+    fn reads_the_controller_law_as_integer() {
         let text = include_str!("../../modelDescription/PismcController.xml");
         let md = ModelDescription::parse(text).unwrap();
         let law = md.variable("law").unwrap();

@@ -79,7 +79,7 @@ def test_certificate_is_published_as_calculated_parameters(fmus):
 
 @pytest.mark.parametrize(
     "name, value",
-    [("poles[2]", 0.5), ("poles[1]", 0.0), ("delta0[3]", 0.0), ("delta0[1]", -1.0)],
+    [("poles[2]", 0.5), ("poles[1]", 0.0)],
 )
 def test_impossible_designs_are_refused_at_initialization_naming_the_parameter(fmus, name, value):
     _, ctrl = fmus
@@ -102,9 +102,10 @@ def test_gamma_below_the_bounds_is_accepted_with_a_warning(fmus):
         assert any(status == 1 and "certificate" in text for _, status, _, text in messages), messages
 
 
-def test_negative_gamma_and_u_max_are_refused(fmus):
+def test_negative_gamma_and_u_max_and_nonpositive_delta0_are_refused(fmus):
+    # delta0 is tunable, so its "> 0" is checked when it is set, not only at the design.
     _, ctrl = fmus
     with Fmu(ctrl) as c:
-        for name in ("gamma[1]", "u_max"):
+        for name, value in (("gamma[1]", -1.0), ("u_max", -1.0), ("delta0[3]", 0.0), ("delta0[1]", -1.0)):
             with pytest.raises(Exception):
-                c.set({name: -1.0})
+                c.set({name: value})
