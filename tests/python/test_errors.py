@@ -106,9 +106,10 @@ def test_calls_after_terminate(make_plant):
 def test_fixed_parameter_after_initialization(make_plant):
     plant, messages = make_plant(LOADED)
     twin, _ = make_plant(LOADED)
-    refused(messages, lambda: plant.set({"payload": 1.0}), mentions="payload")
+    # (payload is tunable: a grasp mid-run; test_tunable.py covers it.)
+    refused(messages, lambda: plant.set({"theta0[1]": 1.0}), mentions="theta0[1]")
     refused(messages, lambda: plant.set({"integrator.max_step": 1e-5}), mentions="integrator.max_step")
-    assert plant.get1("payload") == 10.0
+    assert plant.get1("theta0[1]") == 0.0
     keeps_stepping(plant, twin)
 
 
