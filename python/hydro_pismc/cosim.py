@@ -233,10 +233,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--h", type=float, default=1e-4, help="communication step = controller period")
     ap.add_argument("--t-end", type=float, default=4.0)
     ap.add_argument("--master", choices=("gauss-seidel", "jacobi"), default="gauss-seidel")
+    ap.add_argument("--compensate-delay", action="store_true",
+                    help="the controller compensates a Jacobi master's one-sample delay (use with --master jacobi)")
+    ap.add_argument("--prediction-payload", type=float,
+                    help="payload of the model the compensation predicts with (default: the controller's, 10 kg)")
     ap.add_argument("--csv", type=Path, help="write the trace here")
     ap.add_argument("--plot", type=Path, help="write a PNG of errors and commands here")
     args = ap.parse_args(argv)
-    sc = Scenario(law=args.law, payload=args.payload, h=args.h, t_end=args.t_end, master=args.master)
+    controller = {"compensate_delay": True} if args.compensate_delay else {}
+    if args.prediction_payload is not None:
+        controller["prediction_payload"] = args.prediction_payload
+    sc = Scenario(law=args.law, payload=args.payload, h=args.h, t_end=args.t_end, master=args.master,
+                  controller=controller)
     r = run(args.plant, args.controller, sc, progress=True)
     m = metrics(r)
     for key, values in m.items():
