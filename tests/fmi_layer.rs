@@ -73,17 +73,18 @@ fn calls_out_of_sequence_are_refused() {
 #[test]
 fn fixed_parameters_are_settable_only_before_initialization_ends() {
     let mut i = Instance::<P>::new(Logger::silent());
-    i.set_reals(&[vr("payload")], &[4.0]).unwrap();
+    i.set_reals(&[vr("theta0[1]")], &[0.1]).unwrap();
     i.enter_initialization_mode().unwrap();
-    i.set_reals(&[vr("payload")], &[5.0]).unwrap();
+    i.set_reals(&[vr("theta0[1]")], &[0.2]).unwrap();
     i.exit_initialization_mode().unwrap();
     let before = fingerprint(&i);
-    assert!(i.set_reals(&[vr("payload")], &[6.0]).is_err());
+    assert!(i.set_reals(&[vr("theta0[1]")], &[0.3]).is_err());
     // Outputs are never settable.
     assert!(i.set_reals(&[vr("theta[1]")], &[1.0]).is_err());
     assert_eq!(before, fingerprint(&i));
-    // Inputs are.
+    // Inputs are, and so is the tunable payload (a grasp mid-run, FMI 2.0 §4.2.4).
     i.set_reals(&[vr("u[2]")], &[1.0]).unwrap();
+    i.set_reals(&[vr("payload")], &[6.0]).unwrap();
 }
 
 #[test]
