@@ -8,7 +8,7 @@
 //! With `compensate_delay`, doStep(t_k, h) instead ends with the command for [t_k + h, t_k + 2h]:
 //! a Jacobi master hands the plant the controller's output one sample late, so the command the
 //! plant receives is computed for the interval it is applied over, at the state predicted for
-//! t_k + h ([`PismcController::predicted_state`], derived in docs/PismcController.html).
+//! t_k + h (`PismcController::predicted_state`, derived in docs/PismcController.html).
 
 use super::{parameter, set_parameter};
 use crate::control::{

@@ -158,3 +158,34 @@ def test_compensate_delay_outputs_the_command_of_the_next_interval(fmus):
     finally:
         plain.__exit__(None, None, None)
         switched.__exit__(None, None, None)
+
+
+def test_compensation_extrapolates_an_external_reference_by_its_derivatives(fmus):
+    """An external reference with constant jerk is a cubic: its value at t_{k+1} follows exactly
+    from θ, θ̇, θ̈, θ⃛ at t_k, so the compensated command at t_k equals the plain one at t_{k+1}
+    (γ = 0: u = Ω of the reference alone)."""
+    _, ctrl = fmus
+    zero = {"gamma[1]": 0.0, "gamma[2]": 0.0, "gamma[3]": 0.0, "external_reference": True}
+    plain, ahead = _controller(ctrl, **zero), _controller(ctrl, **zero, compensate_delay=True)
+    th0, w0, a0, j = np.array([0.1, -0.2, 0.3]), np.array([0.5, -0.4, 0.2]), np.array([1.0, 2.0, -1.5]), np.array([3.0, -2.0, 4.0])
+
+    def ref(t):
+        return {**{f"theta_ref[{i}]": v for i, v in zip(JOINTS, th0 + w0 * t + a0 * t**2 / 2 + j * t**3 / 6)},
+                **{f"omega_ref[{i}]": v for i, v in zip(JOINTS, w0 + a0 * t + j * t**2 / 2)},
+                **{f"alpha_ref[{i}]": v for i, v in zip(JOINTS, a0 + j * t)},
+                **{f"jerk_ref[{i}]": v for i, v in zip(JOINTS, j)}}
+
+    try:
+        h, n = 1e-3, 20
+        a, b = [], []
+        for k in range(n):
+            for c, out in ((plain, a), (ahead, b)):
+                c.set({**dict(zip(STATE, X_B)), **ref(k * h)})
+                c.step(h, k * h)
+                out.append(c.get("u[1]", "u[2]", "u[3]"))
+        a, b = np.array(a), np.array(b)
+        assert np.abs(a[1:] - a[:-1]).max() > 1e-6  # Ω moves with the reference
+        assert b[:-1] == pytest.approx(a[1:], rel=1e-9, abs=1e-12)
+    finally:
+        plain.__exit__(None, None, None)
+        ahead.__exit__(None, None, None)
