@@ -192,7 +192,7 @@ impl PismcController {
 
     /// X̂(t_k + h) from X(t_k) with the command `u` held over the interval: the θm, θ̇m, θ̈m
     /// chain integrated exactly for a jerk held at θ⃛m = A₃(θ_k) X_k + B₃(θ_k) u, the §7.1 model
-    /// re-evaluated at the measured pose (nominal payload and Kq). At the pose, B₃ is what sets
+    /// re-evaluated at the measured pose (`prediction_payload`, Kq at PL = 0). At the pose, B₃ sets
     /// the one-sample response to u; the fixed nominal B̄ is off 3–13× along the move.
     /// `None` if the model is singular at this pose.
     fn predicted_state(
