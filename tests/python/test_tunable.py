@@ -189,3 +189,19 @@ def test_compensation_extrapolates_an_external_reference_by_its_derivatives(fmus
     finally:
         plain.__exit__(None, None, None)
         ahead.__exit__(None, None, None)
+
+
+def test_pick_and_place_pismc_keeps_tracking_ijc_does_not(fmus):
+    """10 kg grasped at t = 1 s, mid-move, with the designs unchanged: PISMC stays within the 0.5°
+    of the fixed-payload runs (MODEL.md §8: ≤ 0.35° at 0 and at 10 kg), IJC sags as at 10 kg
+    (15.6 / 34 / 85°), at least five times worse on every joint."""
+    from hydro_pismc.cosim import Scenario, metrics, run
+    from hydro_pismc.study import PICK
+
+    plant, ctrl = fmus
+    pismc = metrics(run(plant, ctrl, Scenario(law="pismc_continuous", payload=0.0, changes=PICK)))["max_error_deg"]
+    ijc = metrics(run(plant, ctrl, Scenario(law="ijc", payload=0.0, changes=PICK)))["max_error_deg"]
+    print(f"pick and place: PISMC {pismc}, IJC {ijc}")
+    assert max(pismc) <= 0.5, pismc
+    assert all(i >= 5 * p for i, p in zip(ijc, pismc)), (ijc, pismc)
+    assert ijc[2] > 30.0  # the load reached the plant: the empty-arm IJC run stays under 8°
