@@ -86,8 +86,10 @@ def _staged_plant() -> Path:
     """An extracted-FMU folder of the plant from this checkout's release build (the controller's
     reference run needs a plant; the packager builds the plant first)."""
     lib = REPO / "target" / "release" / "libhydraulic_manipulator.so"
-    if not lib.is_file():
-        subprocess.run(["cargo", "build", "--release", "-p", "hydraulic_manipulator"], cwd=REPO, check=True)
+    # Always asked: cargo does nothing when the build is current, and a stale plant (the packager
+    # builds the FMUs for their platforms' targets, not into target/release) would not match the
+    # XML's GUID.
+    subprocess.run(["cargo", "build", "--release", "-p", "hydraulic_manipulator"], cwd=REPO, check=True)
     stage = Path(tempfile.mkdtemp(prefix="plant_for_controller_doc_"))
     (stage / "binaries" / "linux64").mkdir(parents=True)
     shutil.copyfile(REPO / "modelDescription" / "HydraulicManipulator.xml", stage / "modelDescription.xml")

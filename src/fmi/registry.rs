@@ -34,7 +34,9 @@ const INDEX_MASK: u64 = (1 << INDEX_BITS) - 1;
 const GENERATION_MASK: u64 = (1 << 39) - 1;
 /// Live instances at once per library.
 pub const CAPACITY: usize = 1 << 16;
-const NO_SLOT: u32 = u32::MAX;
+/// Free-list links hold index + 1, so 0 is "none" and every slot starts as all zero bytes (the
+/// array then lives in .bss, not as 8 MiB of initialized data in the binary).
+const NO_SLOT: u32 = 0;
 
 /// What a slot holds while an instance lives in it: the token and the type-erased instance.
 struct Occupant {
@@ -52,7 +54,7 @@ struct Slot {
     owner: AtomicU64,
     /// How many occupants this slot has had (the generation is this library's base plus it).
     uses: AtomicU64,
-    /// The next free slot while this one is free (guarded by the [`ALLOCATION`] mutex).
+    /// The next free slot + 1 while this one is free (guarded by the [`ALLOCATION`] mutex).
     next_free: AtomicU32,
     /// A copy of the occupant's logger, for refusals while the occupant is busy.
     reporter: Mutex<Option<(u64, Logger)>>,
@@ -151,7 +153,7 @@ pub fn insert<T: Any + Send>(instance: T, reporter: Logger) -> Result<u64, Strin
     let index = {
         let mut a = ALLOCATION.lock().unwrap_or_else(|e| e.into_inner());
         let i = if a.free_head != NO_SLOT {
-            let i = a.free_head as usize;
+            let i = a.free_head as usize - 1;
             a.free_head = SLOTS[i].next_free.load(Ordering::Relaxed);
             i
         } else if a.next < CAPACITY {
@@ -317,7 +319,7 @@ fn release_slot(slot: &'static Slot, token: u64) {
     let index = (token & INDEX_MASK) as usize;
     let mut a = ALLOCATION.lock().unwrap_or_else(|e| e.into_inner());
     slot.next_free.store(a.free_head, Ordering::Relaxed);
-    a.free_head = index as u32;
+    a.free_head = index as u32 + 1;
     a.live -= 1;
 }
 
