@@ -19,9 +19,9 @@ use super::error::Failure;
 use super::model::FmuModel;
 use super::state_machine::FmiState;
 use serde::{Deserialize, Serialize};
-use std::collections::hash_map::RandomState;
+use std::collections::hash_map::DefaultHasher;
 use std::collections::HashMap;
-use std::hash::{BuildHasher, Hasher};
+use std::hash::BuildHasherDefault;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::OnceLock;
 
@@ -134,13 +134,15 @@ impl<'a> Reader<'a> {
 /// The FMU states an instance handed out and has not freed, by token. A token is what the host
 /// holds as `fmi2FMUstate`; lookups are O(1) and never dereference a caller's pointer.
 pub struct States<M> {
-    by_token: HashMap<u64, Snapshot<M>>,
+    /// Keyed by our own tokens, hashed without std's random seed (which on Windows would import
+    /// bcryptprimitives.dll; see `registry::unpredictable`).
+    by_token: HashMap<u64, Snapshot<M>, BuildHasherDefault<DefaultHasher>>,
 }
 
 impl<M> Default for States<M> {
     fn default() -> Self {
         States {
-            by_token: HashMap::new(),
+            by_token: HashMap::default(),
         }
     }
 }
@@ -150,10 +152,8 @@ impl<M> Default for States<M> {
 fn next_token() -> u64 {
     static NEXT: OnceLock<AtomicU64> = OnceLock::new();
     let next = NEXT.get_or_init(|| {
-        let mut h = RandomState::new().build_hasher();
-        h.write_usize(&NEXT as *const _ as usize);
         // Below 2^62, so the counter never wraps to 0 in practice.
-        AtomicU64::new((h.finish() >> 2) | 1)
+        AtomicU64::new((super::registry::unpredictable(&NEXT as *const _ as usize) >> 2) | 1)
     });
     next.fetch_add(1, Ordering::Relaxed)
 }

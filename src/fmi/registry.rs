@@ -22,7 +22,6 @@
 
 use std::any::Any;
 use std::cell::Cell;
-use std::hash::{BuildHasher, Hasher};
 use std::sync::atomic::{fence, AtomicU32, AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard, TryLockError};
 
@@ -93,12 +92,25 @@ static ALLOCATION: Mutex<Allocation> = Mutex::new(Allocation {
 /// This library's random generation base (see the module docs).
 fn generation_base() -> u64 {
     static BASE: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
-    *BASE.get_or_init(|| {
-        // RandomState is seeded from the OS's randomness; the address adds this mapping.
-        let mut h = std::collections::hash_map::RandomState::new().build_hasher();
-        h.write_usize(&BASE as *const _ as usize);
-        h.finish() & GENERATION_MASK
-    })
+    *BASE.get_or_init(|| unpredictable(&BASE as *const _ as usize) & GENERATION_MASK)
+}
+
+/// A value that differs between loaded copies of this library and between processes: the
+/// address of one of its statics (each mapping has its own), the process id and the clock, mixed
+/// (splitmix64). Not std's RandomState: on Windows it imports bcryptprimitives.dll, which older
+/// Windows and Wine lack, and an FMU's DLL must load wherever the FMU is used.
+pub(crate) fn unpredictable(address: usize) -> u64 {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_nanos() as u64);
+    let mut z = (address as u64) ^ nanos.rotate_left(17) ^ u64::from(std::process::id()) << 40;
+    for _ in 0..2 {
+        z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+    }
+    z
 }
 
 fn slot(index: usize) -> Option<&'static Slot> {
