@@ -544,14 +544,7 @@ impl FmuModel for PismcController {
             return Ok(());
         }
         let design = self.design()?;
-        let cert = design.certificate;
-        self.gamma_effective = if self.gamma_from_certificate {
-            cert.gamma_min.map(|g| self.gamma_margin * g)
-        } else {
-            self.gamma
-        };
-        self.gamma_certified =
-            cert.beta_s < 1.0 && (0..3).all(|i| self.gamma_effective[i] > cert.gamma_min[i]);
+        self.refresh_gamma(&design.certificate);
         self.design = Some(design);
         Ok(())
     }
