@@ -1,6 +1,9 @@
 //! The FMI layer's rules, checked on the plant FMU in-process: the standard's call sequence,
 //! which variables may be set when, refusals that change nothing, and the FMU-state format.
 
+mod common;
+use common::vr_of;
+
 use hydro_pismc::fmi::fmu_state::{Snapshot, FORMAT_VERSION};
 use hydro_pismc::fmi::state_machine::FmiState;
 use hydro_pismc::fmi::variables::ValueType;
@@ -13,20 +16,8 @@ fn vr(name: &str) -> u32 {
     vr_of::<P>(name)
 }
 
-fn vr_of<M: FmuModel>(name: &str) -> u32 {
-    M::VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .value_reference
-}
-
 fn initialized() -> Instance<P> {
-    let mut i = Instance::<P>::new(Logger::silent());
-    i.setup_experiment(None, 0.0, None).unwrap();
-    i.enter_initialization_mode().unwrap();
-    i.exit_initialization_mode().unwrap();
-    i
+    common::initialized::<P>()
 }
 
 /// The instance's complete content, as bytes, to prove a refused call changed nothing.

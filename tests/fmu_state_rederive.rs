@@ -2,24 +2,11 @@
 //! byte level, with the CRC-32 recomputed so that the format's checks pass, restore to what the
 //! model derives from its parameters and state, not to the forged values.
 
+mod common;
+use common::{initialized, vr_of};
+
 use hydro_pismc::fmi::{FmuModel, Instance, Logger};
 use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
-
-fn vr_of<M: FmuModel>(name: &str) -> u32 {
-    M::VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .value_reference
-}
-
-fn initialized<M: FmuModel>() -> Instance<M> {
-    let mut i = Instance::<M>::new(Logger::silent());
-    i.setup_experiment(None, 0.0, None).unwrap();
-    i.enter_initialization_mode().unwrap();
-    i.exit_initialization_mode().unwrap();
-    i
-}
 
 fn fingerprint<M: FmuModel>(i: &Instance<M>) -> Vec<u8> {
     i.snapshot("test").unwrap().encode().unwrap()

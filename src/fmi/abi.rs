@@ -361,11 +361,22 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
     with_instance::<M>(c, "fmi2GetFMUstate", |inst| {
         let slot = state.as_mut().ok_or("fmi2GetFMUstate: FMUstate is NULL")?;
         let snapshot = inst.snapshot("fmi2GetFMUstate")?;
-        let existing = (!slot.is_null()).then(|| state_token(*slot));
-        let token = inst.states.store(existing, snapshot, "fmi2GetFMUstate")?;
-        *slot = token as usize as fmi2FMUstate;
-        Ok(Status::Ok)
+        hand_out(inst, slot, snapshot, "fmi2GetFMUstate")
     })
+}
+
+/// Keeps `snapshot` in the state `*slot` names (one of this instance's, overwritten) or, for
+/// NULL, a new one, and writes its token to `*slot`.
+fn hand_out<M: FmuModel>(
+    inst: &mut Instance<M>,
+    slot: &mut fmi2FMUstate,
+    snapshot: super::fmu_state::Snapshot<M>,
+    function: &str,
+) -> Result<Status, Failure> {
+    let existing = (!slot.is_null()).then(|| state_token(*slot));
+    let token = inst.states.store(existing, snapshot, function)?;
+    *slot = token as usize as fmi2FMUstate;
+    Ok(Status::Ok)
 }
 
 pub fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
@@ -479,16 +490,13 @@ pub unsafe fn deserialize<M: FmuModel>(
             size,
             "fmi2DeSerializeFMUstate: serializedState",
         )?;
-        let existing = (!slot.is_null()).then(|| state_token(*slot));
-        if let Some(t) = existing {
-            inst.states.get(t, "fmi2DeSerializeFMUstate")?;
+        // An unknown target is named before the blob is decoded (and its own errors reported).
+        if !slot.is_null() {
+            inst.states
+                .get(state_token(*slot), "fmi2DeSerializeFMUstate")?;
         }
         let snapshot = inst.deserialize(raw)?;
-        let token = inst
-            .states
-            .store(existing, snapshot, "fmi2DeSerializeFMUstate")?;
-        *slot = token as usize as fmi2FMUstate;
-        Ok(Status::Ok)
+        hand_out(inst, slot, snapshot, "fmi2DeSerializeFMUstate")
     })
 }
 
