@@ -30,7 +30,8 @@ JOINTS = (1, 2, 3)
 def libcosim_run(plant_fmu, controller_fmu, law: str = "pismc_continuous", payload: float = 0.0,
                  controller: dict | None = None, h_ns: int = 100_000, steps: int = 40_000) -> dict:
     """One libcosim run; ``controller`` holds extra start values by name (Real, Integer or
-    Boolean). Returns max |e| (deg), the final |e| (deg) and TV(u)/t_f (V/s) per joint."""
+    Boolean). Returns max |e| (deg), the final |e| (deg) and TV(u)/t_f (V/s) per joint, and the
+    execution's time at the end (ns)."""
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -74,7 +75,8 @@ def libcosim_run(plant_fmu, controller_fmu, law: str = "pismc_continuous", paylo
     err = np.degrees(np.abs(e))
     t_f = steps * h_ns * 1e-9
     return {"max_error_deg": err.max(axis=0).tolist(), "final_error_deg": err[-1].tolist(),
-            "tv_u_per_s": (np.abs(np.diff(u, axis=0)).sum(axis=0) / t_f).tolist()}
+            "tv_u_per_s": (np.abs(np.diff(u, axis=0)).sum(axis=0) / t_f).tolist(),
+            "end_time_ns": ex.status().current_time}
 
 
 def measure(task: tuple) -> tuple:

@@ -15,10 +15,6 @@ import math
 
 import numpy as np
 import pytest
-from libcosimpy.CosimExecution import CosimExecution  # noqa: E402
-from libcosimpy.CosimLogging import CosimLogLevel, log_output_level  # noqa: E402
-from libcosimpy.CosimObserver import CosimObserver  # noqa: E402
-from libcosimpy.CosimSlave import CosimLocalSlave  # noqa: E402
 
 from hydro_pismc.cosim import Scenario, metrics, run  # noqa: E402
 from hydro_pismc.masters import libcosim_run  # noqa: E402
@@ -28,31 +24,11 @@ H_NS = 100_000  # 1e-4 s
 STEPS = 40_000  # 4 s
 
 
-def libcosim_closed_loop(plant_fmu, controller_fmu, payload: float) -> np.ndarray:
-    """Max |e| per joint (deg) of a libcosim run."""
-    log_output_level(CosimLogLevel.WARNING)
-    ex = CosimExecution.from_step_size(step_size=H_NS)
-    p = ex.add_local_slave(CosimLocalSlave(fmu_path=str(plant_fmu), instance_name="plant"))
-    c = ex.add_local_slave(CosimLocalSlave(fmu_path=str(controller_fmu), instance_name="controller"))
-    pv = {v.name.decode(): v.reference for v in ex.slave_variables(p)}
-    cv = {v.name.decode(): v.reference for v in ex.slave_variables(c)}
-    for base in ("theta_m", "omega_m", "alpha_m"):
-        for j in (1, 2, 3):
-            ex.connect_real_variables(p, pv[f"{base}[{j}]"], c, cv[f"{base}[{j}]"])
-    for j in (1, 2, 3):
-        ex.connect_real_variables(c, cv[f"u[{j}]"], p, pv[f"u[{j}]"])
-    ex.real_initial_value(p, pv["payload"], payload)
-    observer = CosimObserver.create_last_value()
-    ex.add_observer(observer)
-    e_vr = [cv[f"e[{j}]"] for j in (1, 2, 3)]
-    worst = np.zeros(3)
-    final = None
-    for _ in range(STEPS):
-        assert ex.step(1), "libcosim step failed"
-        final = np.degrees(np.abs(observer.last_real_values(c, e_vr)))
-        worst = np.maximum(worst, final)
-    assert ex.status().current_time == STEPS * H_NS
-    return worst, final
+def libcosim_closed_loop(plant_fmu, controller_fmu, payload: float) -> tuple[np.ndarray, np.ndarray]:
+    """Max and final |e| per joint (deg) of a libcosim run (hydro_pismc.masters.libcosim_run)."""
+    r = libcosim_run(plant_fmu, controller_fmu, payload=payload, h_ns=H_NS, steps=STEPS)
+    assert r["end_time_ns"] == STEPS * H_NS
+    return np.array(r["max_error_deg"]), np.array(r["final_error_deg"])
 
 
 @pytest.mark.parametrize("payload", [0.0, 10.0])
