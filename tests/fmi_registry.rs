@@ -9,8 +9,17 @@ struct A(u32);
 #[derive(Debug, PartialEq)]
 struct B;
 
+/// The registry is one per process: tests that run in parallel would see each other's
+/// instances (a forged token can be another test's live handle, a few reuses of a slot on).
+/// Each test holds this for its whole run.
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 #[test]
 fn a_freed_handle_is_refused_even_after_its_slot_is_reused() {
+    let _serial = serial();
     let a = registry::insert(A(1), Logger::silent()).unwrap();
     assert_eq!(registry::free::<A>(a), Ok(Freed::Now(Box::new(A(1)))));
     assert_eq!(registry::access::<A>(a).err(), Some(Refusal::Unknown));
@@ -29,24 +38,28 @@ fn a_freed_handle_is_refused_even_after_its_slot_is_reused() {
 
 #[test]
 fn a_handle_of_another_type_or_a_forged_one_is_refused() {
-    let a = registry::insert(A(7), Logger::silent()).unwrap();
+    let _serial = serial();
+    #[derive(Debug, PartialEq)]
+    struct Own(u32);
+    let a = registry::insert(Own(7), Logger::silent()).unwrap();
     assert_eq!(registry::access::<B>(a).err(), Some(Refusal::Unknown));
     assert_eq!(registry::free::<B>(a).err(), Some(Refusal::Unknown));
     for forged in [0, 1, a + 1, a ^ (1 << 30), u64::MAX, a & 0xff_ffff] {
         if forged != a {
             assert_eq!(
-                registry::access::<A>(forged).err(),
+                registry::access::<Own>(forged).err(),
                 Some(Refusal::Unknown),
                 "{forged:#x}"
             );
         }
     }
-    assert_eq!(registry::access::<A>(a).unwrap().get().0, 7);
-    assert!(matches!(registry::free::<A>(a), Ok(Freed::Now(_))));
+    assert_eq!(registry::access::<Own>(a).unwrap().get().0, 7);
+    assert!(matches!(registry::free::<Own>(a), Ok(Freed::Now(_))));
 }
 
 #[test]
 fn a_busy_instance_refuses_a_second_call_and_defers_its_free() {
+    let _serial = serial();
     let a = registry::insert(A(3), Logger::silent()).unwrap();
     {
         let mut held = registry::access::<A>(a).unwrap();
@@ -70,6 +83,7 @@ fn a_busy_instance_refuses_a_second_call_and_defers_its_free() {
 
 #[test]
 fn many_threads_contend_without_a_lost_or_doubled_free() {
+    let _serial = serial();
     let tokens: Vec<u64> = (0..64)
         .map(|k| registry::insert(A(k), Logger::silent()).unwrap())
         .collect();

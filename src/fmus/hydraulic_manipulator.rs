@@ -13,7 +13,7 @@ use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
 use crate::plant::{
     equilibrium, motor_acceleration_and_link_torque, substep_budget, JointLimits, Plant,
-    PlantParams, StepControl,
+    PlantParams, PreparedStep, StepControl,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -52,6 +52,15 @@ pub struct HydraulicManipulator {
     tolerance: Option<f64>,
     limit_excursion: [bool; 3],
     pressure_saturated: [bool; 3],
+    /// The step's constants for the current parameters, max_step and tolerance; `None` (dirty)
+    /// after any of them is set. Derived, so not part of the FMU state.
+    #[serde(skip)]
+    prepared: Option<PreparedStep>,
+}
+
+/// The step's constants for these parameters, max_step and tolerance.
+fn prepare(params: &PlantParams, max_step: f64, tolerance: Option<f64>) -> PreparedStep {
+    PreparedStep::new(params, &StepControl::new(max_step, tolerance))
 }
 
 impl HydraulicManipulator {
@@ -124,6 +133,7 @@ impl FmuModel for HydraulicManipulator {
             tolerance: None,
             limit_excursion: [false; 3],
             pressure_saturated: [false; 3],
+            prepared: None,
         }
     }
 
@@ -141,6 +151,9 @@ impl FmuModel for HydraulicManipulator {
         let Some(var) = Real::from_value_reference(vr) else {
             return;
         };
+        if !matches!(var, Real::Theta0(_)) {
+            self.prepared = None;
+        }
         match var {
             Real::Theta0(i) => self.theta0[i] = value,
             Real::IntegratorMaxStep => self.max_step = value,
@@ -213,13 +226,17 @@ impl FmuModel for HydraulicManipulator {
             }
         }
         self.tolerance = tolerance;
+        self.prepared = None;
         Ok(())
     }
 
     fn check_step(&self, h: f64) -> Result<(), Failure> {
-        // No division when h ≤ max_step (the usual step).
+        // No division and no budget when h ≤ max_step (the usual step).
+        if h <= self.max_step {
+            return Ok(());
+        }
         let budget = substep_budget(h);
-        if h > self.max_step && h / self.max_step > budget as f64 {
+        if h / self.max_step > budget as f64 {
             return Err(Failure::discard(format!(
                 "communicationStepSize = {h} would take {:e} RK4 sub-steps of integrator.max_step = {}, beyond the per-call work bound of {budget} sub-steps for this h; take shorter steps",
                 (h / self.max_step).ceil(),
@@ -232,10 +249,13 @@ impl FmuModel for HydraulicManipulator {
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), Failure> {
         self.plant.u = Vector3::from(self.io.u());
         let alpha_m = Vector3::from(self.io.alpha_m());
-        let control = StepControl::new(self.max_step, self.tolerance);
+        let (params, max_step, tolerance) = (&self.plant.params, self.max_step, self.tolerance);
+        let prepared = self
+            .prepared
+            .get_or_insert_with(|| prepare(params, max_step, tolerance));
         let (report, alpha_m, tau) = self
             .plant
-            .step_with_outputs(h, &control, Some(alpha_m))
+            .step_prepared(h, prepared, Some(alpha_m))
             .map_err(|e| {
                 let message = format!(
                     "{e}: the state stays at t = {time} (theta_m = {:?}); inputs u = {:?} V",
@@ -262,6 +282,7 @@ impl FmuModel for HydraulicManipulator {
             return Err("the state's motor accelerations or link torques are not finite".into());
         }
         self.publish(alpha_m, tau);
+        self.prepared = Some(prepare(&self.plant.params, self.max_step, self.tolerance));
         self.limit_excursion = self.plant.excursion(&JointLimits::TABLE_1);
         self.pressure_saturated = self.plant.pressure_saturated();
         Ok(())

@@ -13,6 +13,7 @@ use super::arm::{gravity, ArmCoefficients, ArmDynamics};
 use super::linalg::solve_waist_decoupled;
 use super::params::{ActuatorParams, PlantParams};
 use super::state::PlantState;
+use super::stiffness::Screen;
 
 /// The right-hand side of one parameter set, with what does not depend on the state (the arm's
 /// coefficients, 4βe/Vt, Cd w / √ρ) computed once: build it once per step, evaluate it per RK4 stage.
@@ -24,16 +25,27 @@ pub struct Dynamics {
     four_beta_over_vt: f64,
     /// Cd w / √ρ: the valve's flow gain per square root of pressure drop.
     orifice: f64,
+    /// The stiffness screen's constants ([`Dynamics::surely_within`]).
+    screen: Screen,
 }
 
 impl Dynamics {
     pub fn new(p: &PlantParams) -> Self {
+        let arm = ArmCoefficients::new(&p.arm, p.payload);
+        let four_beta_over_vt = p.actuator.four_beta_over_vt();
+        let orifice = orifice_coefficient(&p.actuator);
         Self {
-            arm: ArmCoefficients::new(&p.arm, p.payload),
+            arm,
             actuator: p.actuator,
-            four_beta_over_vt: p.actuator.four_beta_over_vt(),
-            orifice: orifice_coefficient(&p.actuator),
+            four_beta_over_vt,
+            orifice,
+            screen: Screen::new(&p.actuator, four_beta_over_vt, orifice, &arm),
         }
+    }
+
+    /// The stiffness screen's constants.
+    pub(crate) fn screen(&self) -> &Screen {
+        &self.screen
     }
 
     /// The actuator parameters of this right-hand side.

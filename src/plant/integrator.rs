@@ -172,6 +172,7 @@ const MAX_GROWTH: f64 = 4.0;
 ///
 /// At most `budget` sub-step attempts are made, accepted or not.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub fn integrate_controlled<const N: usize, E>(
     mut f: impl FnMut(&SVector<f64, N>) -> SVector<f64, N>,
     mut fsal: impl FnMut(&SVector<f64, N>) -> (SVector<f64, N>, E),
@@ -224,24 +225,30 @@ pub fn integrate_controlled<const N: usize, E>(
         // estimate; across a kink the first-order estimate where it is the larger.
         let per_step = (step * control.per_time_inverse).min(1.0);
         let rough = kink(&y, &next);
+        let scale = control.atol + y.abs().sup(&next.abs()) * control.rtol;
+        let smooth = (k4 - k5) * (step / 6.0);
         let measure = |i: usize| -> (f64, f64) {
-            let scale = control.atol[i] + control.rtol * y[i].abs().max(next[i].abs());
-            let smooth = (k4[i] - k5[i]) * (step / 6.0);
             if rough >> i & 1 == 1 {
                 let first_order = (k5[i] - k1[i]) * (step / 2.0);
-                if smooth.is_nan()
-                    || first_order.abs() * per_step > smooth.abs() * control.kink_fraction
+                if smooth[i].is_nan()
+                    || first_order.abs() * per_step > smooth[i].abs() * control.kink_fraction
                 {
-                    return (first_order.abs(), control.kink_fraction * scale);
+                    return (first_order.abs(), control.kink_fraction * scale[i]);
                 }
             }
-            (smooth.abs(), per_step * scale)
+            (smooth[i].abs(), per_step * scale[i])
         };
-        // Written as "within" so that a NaN estimate or state fails the sub-step.
-        let within = (0..N).all(|i| {
-            let (e, bound) = measure(i);
-            e <= bound
-        });
+        // Written as "within" so that a NaN estimate or state fails the sub-step. Without a
+        // kink (the usual sub-step) every component has the smooth bound: no short circuit, so
+        // the comparisons vectorise.
+        let within = if rough == 0 {
+            (0..N).fold(true, |ok, i| ok & (smooth[i].abs() <= per_step * scale[i]))
+        } else {
+            (0..N).all(|i| {
+                let (e, bound) = measure(i);
+                e <= bound
+            })
+        };
         if within {
             let regrow = (!on_grid).then(|| growth(error_ratio::<N>(&measure)));
             (y, k1) = (next, k5);

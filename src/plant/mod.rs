@@ -30,5 +30,5 @@ pub use dynamics::{
 };
 pub use integrator::{integrate, integrate_controlled, rk4_step, substep_count, ErrorControl};
 pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};
-pub use simulator::{substep_budget, Plant, PlantError, StepControl, StepReport};
+pub use simulator::{substep_budget, Plant, PlantError, PreparedStep, StepControl, StepReport};
 pub use state::PlantState;

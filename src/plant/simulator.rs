@@ -31,7 +31,8 @@ pub fn substep_budget(h: f64) -> usize {
     } else if n >= MAX_SUBSTEP_BUDGET as f64 {
         MAX_SUBSTEP_BUDGET
     } else {
-        n as usize
+        // Within (1e3, 1e6): exact through u32, whose conversion is cheaper than usize's.
+        n as u32 as usize
     }
 }
 
@@ -94,6 +95,29 @@ impl StepControl {
             atol,
             per_time_inverse: 1.0 / Self::PER_TIME,
             kink_fraction: Self::KINK_FRACTION,
+        }
+    }
+}
+
+/// One parameter set's step constants: the right-hand side ([`Dynamics`]) and the error
+/// control of a [`StepControl`], built once and kept while the parameters, the sub-step limit
+/// and the tolerance stay (an FMU caches one; each step would otherwise rebuild them).
+#[derive(Clone, Copy, Debug)]
+pub struct PreparedStep {
+    /// The parameters these constants are for (checked in debug builds).
+    params: PlantParams,
+    dynamics: Dynamics,
+    control: StepControl,
+    error_control: ErrorControl<9>,
+}
+
+impl PreparedStep {
+    pub fn new(params: &PlantParams, control: &StepControl) -> Self {
+        PreparedStep {
+            params: *params,
+            dynamics: Dynamics::new(params),
+            control: *control,
+            error_control: control.error_control(params),
         }
     }
 }
@@ -214,6 +238,37 @@ fn stiff_grid(
     Ok(n as usize)
 }
 
+/// The checked result of a step: a finite state and outputs, with the report for it (the clamp
+/// flags from sgn(xv) per joint, `side`, and the supply pressure `ps`).
+#[inline(always)]
+fn finish(
+    next: PlantState,
+    side: &Vector3<f64>,
+    ps: f64,
+    substeps: usize,
+    rejected: usize,
+    alpha_m: Vector3<f64>,
+    tau: Vector3<f64>,
+) -> Result<(PlantState, StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+    // No short circuit: the 15 tests vectorise.
+    let all_finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
+    let finite = all_finite(next.theta_m.as_slice())
+        & all_finite(next.omega_m.as_slice())
+        & all_finite(next.p_l.as_slice())
+        & all_finite(alpha_m.as_slice())
+        & all_finite(tau.as_slice());
+    if !finite {
+        return Err(PlantError::NonFinite);
+    }
+    // The clamp's own test (actuator::pressure_saturated): Ps − sgn(xv) PL ≤ 0.
+    let report = StepReport {
+        pressure_saturated: core::array::from_fn(|i| ps - side[i] * next.p_l[i] <= 0.0),
+        substeps,
+        rejected,
+    };
+    Ok((next, report, alpha_m, tau))
+}
+
 /// The integrated plant with its input held between steps (zero-order hold).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
@@ -303,8 +358,23 @@ impl Plant {
         control: &StepControl,
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
-        let dynamics = Dynamics::new(&self.params);
-        let (next, report, alpha_m, tau) = self.advance(&dynamics, h, control, alpha_m)?;
+        let prepared = PreparedStep::new(&self.params, control);
+        self.step_prepared(h, &prepared, alpha_m)
+    }
+
+    /// [`Plant::step_with_outputs`] with the step's constants prepared for `self.params`
+    /// (a caller stepping many times with the same parameters keeps one [`PreparedStep`]).
+    pub fn step_prepared(
+        &mut self,
+        h: f64,
+        prepared: &PreparedStep,
+        alpha_m: Option<Vector3<f64>>,
+    ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+        debug_assert!(
+            prepared.params == self.params,
+            "a PreparedStep of other parameters"
+        );
+        let (next, report, alpha_m, tau) = self.advance(prepared, h, alpha_m)?;
         self.state = next;
         Ok((report, alpha_m, tau))
     }
@@ -313,11 +383,16 @@ impl Plant {
     /// the new state, its report, θ̈m and T there.
     fn advance(
         &self,
-        dynamics: &Dynamics,
+        prepared: &PreparedStep,
         h: f64,
-        control: &StepControl,
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<(PlantState, StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+        let PreparedStep {
+            dynamics,
+            control,
+            error_control,
+            ..
+        } = prepared;
         let max_step = control.max_step;
         let valid = h.is_finite()
             && h >= 0.0
@@ -329,9 +404,18 @@ impl Plant {
             return Err(PlantError::InvalidStep { h, max_step });
         }
         let u = self.u;
+        let a = &self.params.actuator;
+        // sgn(xv) per joint, with xv = 0 on the positive side (as the clamp's own test).
+        let side = u.map(|u| {
+            if spool_displacement(a, u) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            }
+        });
         if h == 0.0 {
             let (alpha_m, tau) = dynamics.motor_acceleration_and_link_torque(&self.state);
-            return self.finish(self.state, 0, 0, alpha_m, tau);
+            return finish(self.state, &side, a.ps, 0, 0, alpha_m, tau);
         }
         let budget = substep_budget(h);
         // The grid of max_step: no division when h ≤ max_step (the usual co-simulation step).
@@ -357,14 +441,10 @@ impl Plant {
             (slope.to_vector(), (slope.omega_m, tau))
         };
         // The valve clamp's kink: a joint's pressure margin Ps − sgn(xv) PL changes sign.
-        let a = &self.params.actuator;
-        let sides = u.map(|u| spool_displacement(a, u) >= 0.0);
         let kink = |y: &SVector<f64, 9>, next: &SVector<f64, 9>| {
-            (0..3).fold(0u64, |mask, i| {
-                let margin = |p: f64| if sides[i] { a.ps - p } else { a.ps + p };
-                let crossed = (margin(y[6 + i]) > 0.0) != (margin(next[6 + i]) > 0.0);
-                mask | (u64::from(crossed) << (6 + i))
-            })
+            let open = |v: &SVector<f64, 9>, i: usize| a.ps - side[i] * v[6 + i] > 0.0;
+            let crossed = |i: usize| u64::from(open(y, i) != open(next, i)) << (6 + i);
+            crossed(0) | crossed(1) | crossed(2)
         };
         let first_slope = match alpha_m {
             Some(alpha_m) => PlantState {
@@ -398,14 +478,16 @@ impl Plant {
             first_slope,
             h,
             n0,
-            &control.error_control(&self.params),
+            error_control,
             budget,
         );
         match run {
             Ok(done) => {
                 let (alpha_m, tau) = done.at_end;
-                self.finish(
+                finish(
                     PlantState::from_vector(&done.y),
+                    &side,
+                    a.ps,
                     done.substeps,
                     done.rejected,
                     alpha_m,
@@ -426,29 +508,6 @@ impl Plant {
         }
     }
 
-    /// The checked result of a step: a finite state and outputs, with the report for it.
-    #[inline]
-    fn finish(
-        &self,
-        next: PlantState,
-        substeps: usize,
-        rejected: usize,
-        alpha_m: Vector3<f64>,
-        tau: Vector3<f64>,
-    ) -> Result<(PlantState, StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
-        let finite = next.is_finite() && alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite());
-        if !finite {
-            return Err(PlantError::NonFinite);
-        }
-        let report = StepReport {
-            pressure_saturated: self.pressure_saturated_at(&next),
-            substeps,
-            rejected,
-        };
-        Ok((next, report, alpha_m, tau))
-    }
-
-    /// Per joint: the valve's square-root clamp is active at the current state and command.
     pub fn pressure_saturated(&self) -> [bool; 3] {
         self.pressure_saturated_at(&self.state)
     }

@@ -27,7 +27,9 @@ use core::fmt;
 use nalgebra::Vector3;
 
 use super::actuator::spool_displacement;
+use super::arm::ArmCoefficients;
 use super::dynamics::Dynamics;
+use super::params::ActuatorParams;
 use super::state::PlantState;
 
 /// |h λ| below RK4's stability radius over the left half-plane (2.6157), with a margin.
@@ -129,32 +131,69 @@ impl Stiffness {
     }
 }
 
+/// The parameter-only parts of [`Dynamics::surely_within`], computed with the right-hand side
+/// (the test is asked every step; its constants change only with the parameters).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Screen {
+    /// 1.1 (4βe/Vt) Dm² + 11 (G + ng² g0 (|a| + 2|b|)): Jm (1.1 ωh² + 11 ωs²) at θm = 0.
+    oscillation: f64,
+    /// 33 Gn: the θm² term of 11 K.
+    oscillation_per_theta_sq: f64,
+    /// RK4_ACCURATE² Jm.
+    oscillation_limit: f64,
+    /// Jm (4βe Kt / Vt + Bm / Jm).
+    poles: f64,
+    /// 1.2 Jm.
+    poles_limit: f64,
+    /// (4βe/Vt) Cd w/√ρ · Kv u_max: the valve pole at a unit pressure margin, times 2 √1.
+    valve: f64,
+    /// Ps and the smallest margin the valve term is evaluated at, MARGIN_FLOOR Ps.
+    ps: f64,
+    margin_floor: f64,
+}
+
+impl Screen {
+    pub(crate) fn new(
+        a: &ActuatorParams,
+        four_beta_over_vt: f64,
+        orifice: f64,
+        arm: &ArmCoefficients,
+    ) -> Self {
+        let spring = a.g_spring + a.ng * a.ng * arm.gravity_stiffness_bound();
+        Screen {
+            oscillation: 1.1 * four_beta_over_vt * a.dm * a.dm + 11.0 * spring,
+            oscillation_per_theta_sq: 33.0 * a.gn,
+            oscillation_limit: RK4_ACCURATE * RK4_ACCURATE * a.jm,
+            poles: four_beta_over_vt * a.kt * a.jm + a.bm,
+            poles_limit: 1.2 * a.jm,
+            valve: four_beta_over_vt * orifice * a.kv * a.u_max,
+            ps: a.ps,
+            margin_floor: MARGIN_FLOOR * a.ps,
+        }
+    }
+}
+
 impl Dynamics {
     /// Whether `n` sub-steps over `h` are certainly within [`RK4_STABLE`] and [`RK4_ACCURATE`]
     /// at `x`, without square roots or divisions (it is asked every step): a sufficient test on
     /// the same terms, with (ωh + ωs)² ≤ 1.1 ωh² + 11 ωs², the largest opening Kv u_max and the
     /// smaller pressure margin of the two valve sides. When it says no, [`Dynamics::stiffness`]
     /// decides.
+    #[inline(always)]
     pub fn surely_within(&self, x: &PlantState, h: f64, n: f64) -> bool {
-        let a = self.actuator();
-        let fbv = self.four_beta_over_vt();
-        let theta_sq = x.theta_m.iter().fold(0.0f64, |m, t| m.max(t * t));
-        let spring_rate = a.g_spring
-            + 3.0 * a.gn * theta_sq
-            + a.ng * a.ng * self.arm_coefficients().gravity_stiffness_bound();
+        let s = self.screen();
+        let t = &x.theta_m;
+        let theta_sq = (t[0] * t[0]).max(t[1] * t[1]).max(t[2] * t[2]);
         // (h (ωh + ωs))² ≤ h² (1.1 ωh² + 11 ωs²) ≤ (RK4_ACCURATE n)², from 2 ωh ωs ≤ 0.1 ωh² + 10 ωs²
         // (tight when the spring is the slower, as at the §5 values).
-        let oscillation = h * h * (1.1 * fbv * a.dm * a.dm + 11.0 * spring_rate)
-            <= RK4_ACCURATE * RK4_ACCURATE * n * n * a.jm;
+        let oscillation = h * h * (s.oscillation + s.oscillation_per_theta_sq * theta_sq)
+            <= s.oscillation_limit * n * n;
         // h (4βe Kt / Vt + Bm / Jm) ≤ 1.2 n
-        let poles = h * (fbv * a.kt * a.jm + a.bm) <= 1.2 * n * a.jm;
+        let poles = h * s.poles <= s.poles_limit * n;
         // h λp,valve ≤ 1.2 n, λp,valve = (4βe/Vt) Cd w/√ρ · Kv u_max / (2 √margin)
-        let margin = x
-            .p_l
-            .iter()
-            .fold(a.ps, |m, p| m.min(a.ps - p.abs()))
-            .max(MARGIN_FLOOR * a.ps);
-        let valve = h * fbv * self.orifice() * a.kv * a.u_max;
+        let p = &x.p_l;
+        let margin = (s.ps - p[0].abs().max(p[1].abs()).max(p[2].abs())).max(s.margin_floor);
+        let valve = h * s.valve;
         let valve = valve * valve <= 5.76 * n * n * margin;
         // 0.05 + 1.2 + 1.2 ≤ RK4_STABLE
         oscillation && poles && valve

@@ -1,0 +1,85 @@
+"""Instructions per closed-loop step, per plant doStep and per controller doStep, counted by
+callgrind (valgrind): counts that this machine's timing noise does not move.
+
+Runs ``examples/step_instructions.rs`` (the MODEL.md §8 closed loop through the FMI layer) for
+two numbers of steps and divides the differences by the difference in steps, which cancels
+start-up and initialization. Needs valgrind (``apt install valgrind``).
+
+    python -m hydro_pismc.instructions [--steps 2000 6000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = "step_instructions"
+WRAPPERS = {"plant doStep": "plant_do_step", "controller doStep": "controller_do_step"}
+
+
+def build() -> Path:
+    subprocess.run(["cargo", "build", "--release", "--quiet", "--example", EXAMPLE], cwd=ROOT, check=True)
+    return ROOT / "target" / "release" / "examples" / EXAMPLE
+
+
+def counts(binary: Path, steps: int) -> dict[str, int]:
+    """Total instructions of one run and the inclusive count of each wrapper."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "callgrind.out"
+        subprocess.run(
+            ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", str(binary), str(steps)],
+            check=True,
+            capture_output=True,
+        )
+        text = subprocess.run(
+            ["callgrind_annotate", "--inclusive=yes", str(out)], check=True, capture_output=True, text=True
+        ).stdout
+    got: dict[str, int] = {}
+    for line in text.splitlines():
+        m = re.match(r"^\s*([\d,]+)\s+(?:\([^)]*\)\s+)?(.*)$", line)
+        if not m:
+            continue
+        n, what = int(m.group(1).replace(",", "")), m.group(2)
+        if what.startswith("PROGRAM TOTALS"):
+            got["closed-loop step"] = n
+        for label, fn in WRAPPERS.items():
+            # The wrapper's own entry ("file:step_instructions::fn [binary]"), not a call line.
+            if f"{EXAMPLE}::{fn} [" in what and not what.startswith("=>"):
+                got[label] = max(got.get(label, 0), n)
+    missing = {"closed-loop step", *WRAPPERS} - set(got)
+    if missing:
+        raise RuntimeError(f"callgrind_annotate output lacks {sorted(missing)}")
+    return got
+
+
+def per_step(steps: tuple[int, int]) -> dict[str, float]:
+    binary = build()
+    a, b = (counts(binary, n) for n in steps)
+    return {k: (b[k] - a[k]) / (steps[1] - steps[0]) for k in a}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--steps", type=int, nargs=2, default=(2000, 6000), metavar=("N1", "N2"))
+    ap.add_argument("--json", type=Path, help="also write the figures here")
+    args = ap.parse_args(argv)
+    if shutil.which("valgrind") is None:
+        print("valgrind not found: apt install valgrind", file=sys.stderr)
+        return 2
+    figures = per_step(tuple(args.steps))
+    for k, v in figures.items():
+        print(f"{k:>20}: {v:8.1f} instructions")
+    if args.json:
+        args.json.write_text(json.dumps(figures, indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
