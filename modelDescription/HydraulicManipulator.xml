@@ -2,11 +2,12 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HydraulicManipulator"
-  guid="{217b1f59-5585-ed03-20f6-ffc001483b39}"
+  guid="{ec4afb6a-5ff8-03d2-81d7-07ceacf4e962}"
   description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u)."
   author="hydro-pismc"
   version="0.1.0"
-  generationTool="hydro-pismc build.rs"
+  copyright="Copyright 2026 hydro-pismc"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

@@ -2,11 +2,12 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PismcController"
-  guid="{e78b3a83-709e-c85a-6600-bf92f6a3e1c0}"
+  guid="{844c7c5d-beec-4347-3976-8e952d43b8b1}"
   description="Proportional-Integral Sliding Mode Control of the hydraulic 3-DOF arm with the chattering-free continuous switching function, and the Independent Joint Control baseline. Sampled-data: each doStep(t_k, h) samples the inputs at t_k, computes u_k and holds it over [t_k, t_k+h]; outputs do not depend directly on inputs. Couple controller first, then plant (Gauss-Seidel): set the controller's inputs from the plant's outputs at t_k, step the controller, pass u to the plant, step the plant. A Jacobi master adds one sample of delay."
   author="hydro-pismc"
   version="0.1.0"
-  generationTool="hydro-pismc build.rs"
+  copyright="Copyright 2026 hydro-pismc"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation
