@@ -15,12 +15,27 @@ For each ``modelDescription/<modelIdentifier>.xml`` whose crate ``fmus/<snake_ca
 3. checks each binary (hydro_pismc.binaries): the platform's format and machine, the XML's GUID
    (a stale binary fails here, not in a user's tool), exactly the 34 fmi2 functions in the
    ELF/PE export table, and for linux64 no GLIBC symbol version newer than 2.17;
-4. stages ``modelDescription.xml`` and ``binaries/<platform>/<modelIdentifier>.so|.dll`` (no
-   ``lib`` prefix), runs the model's reference run on the staged FMU through fmpy and writes
-   ``documentation/reference_run.png`` and ``documentation/index.html`` (the hand-written part
-   comes from ``python/hydro_pismc/docs/<modelIdentifier>.html``, the variable table from the XML);
+4. stages ``modelDescription.xml`` (the committed XML with ``generationTool`` and
+   ``generationDateAndTime`` added, below), ``model.png`` (the icon, hydro_pismc.icon) and
+   ``binaries/<platform>/<modelIdentifier>.so|.dll`` (no ``lib`` prefix), runs the model's
+   reference run on the staged FMU through fmpy and writes ``documentation/reference_run.png``
+   and ``documentation/index.html`` (the hand-written part comes from
+   ``python/hydro_pismc/docs/<modelIdentifier>.html``, the variable table from the XML);
 5. zips it to ``<out>/<modelIdentifier>.fmu`` deterministically (sorted entries, fixed
    timestamps and permissions), and validates the result with fmpy.
+
+The committed ``modelDescription/<modelIdentifier>.xml`` describes the interface, plus the static
+``copyright`` and ``license`` (which must equal the crate's Cargo.toml ``license``); its GUID is
+the content hash of exactly that text (build.rs), so the GUID identifies the interface. What
+describes one packaging run is added by the packager to the packaged copy only, right after the
+``license`` attribute: ``generationTool`` (this packager, the crate version and ``rustc
+--version``, the compiler of the binaries) and ``generationDateAndTime``, the time of the sources:
+``SOURCE_DATE_EPOCH`` if set (https://reproducible-builds.org/specs/source-date-epoch/), else the
+commit date of HEAD (``git log -1 --format=%ct``; a dirty work tree is still dated by HEAD), in
+UTC. Outside a git checkout and without ``SOURCE_DATE_EPOCH`` the packager refuses (a date from
+file times would make the bytes depend on how the sources were copied). Neither attribute is
+part of the GUID: the packaged XML minus that one inserted run of text is the committed file,
+byte for byte, and the same commit and toolchain give the same FMU bytes.
 
 A binary built elsewhere (darwin64 from a macOS user's own cargo build) is added to an FMU with
 ``python -m hydro_pismc.merge``, under the same checks.
@@ -37,15 +52,20 @@ import html
 import json
 import os
 import platform
+import re
 import shutil
 import subprocess
 import sys
 import tempfile
 import tomllib
+import xml.etree.ElementTree as ET
 import zipfile
+from collections.abc import Mapping
+from datetime import datetime, timezone
 from pathlib import Path
+from xml.sax.saxutils import quoteattr
 
-from . import binaries
+from . import binaries, icon
 from . import model_description as mdx
 from . import tables
 from .reference import REFERENCE_RUNS
@@ -107,6 +127,102 @@ def crate_for(md: mdx.ModelDescription, repo: Path = REPO) -> tuple[str, Path] |
     except KeyError:
         raise PackagingError(f"{manifest}: no [package] name") from None
     return name, crate_dir
+
+
+def crate_license(crate_dir: Path) -> str | None:
+    """The ``license`` of a crate's Cargo.toml (None if it has none)."""
+    with (crate_dir / "Cargo.toml").open("rb") as f:
+        return tomllib.load(f).get("package", {}).get("license")
+
+
+def check_legal(md: mdx.ModelDescription, crate_dir: Path) -> None:
+    """The committed XML carries a copyright and the crate's own license, verbatim."""
+    if not md.attributes.get("copyright"):
+        raise PackagingError(f"{md.path}: no copyright attribute on <fmiModelDescription>")
+    want = crate_license(crate_dir)
+    if md.attributes.get("license") != want:
+        raise PackagingError(
+            f"{md.path}: license={md.attributes.get('license')!r}, but {crate_dir / 'Cargo.toml'} says license = {want!r}"
+        )
+
+
+def source_date_epoch(repo: Path = REPO, env: Mapping[str, str] | None = None) -> int:
+    """When the sources are dated, in seconds since 1970 (UTC): SOURCE_DATE_EPOCH if set, else
+    the commit date of HEAD of `repo`'s own git checkout."""
+    env = os.environ if env is None else env
+    if "SOURCE_DATE_EPOCH" in env:
+        value = env["SOURCE_DATE_EPOCH"]
+        if not re.fullmatch(r"[0-9]+", value):
+            raise PackagingError(f"SOURCE_DATE_EPOCH={value!r} is not a whole number of seconds since 1970")
+        return int(value)
+    refuse = (f"{repo} is not a git checkout (or git is missing), so there is no commit date to put in "
+              "generationDateAndTime: set SOURCE_DATE_EPOCH (seconds since 1970, UTC)")
+    try:
+        top = subprocess.run(["git", "-C", str(repo), "rev-parse", "--show-toplevel"],
+                             capture_output=True, text=True, env={**env, "LC_ALL": "C"})
+        if top.returncode != 0 or Path(top.stdout.strip()).resolve() != repo.resolve():
+            raise PackagingError(refuse)  # not a checkout, or a directory inside another one
+        log_ = subprocess.run(["git", "-C", str(repo), "log", "-1", "--format=%ct", "HEAD"],
+                              capture_output=True, text=True, env={**env, "LC_ALL": "C"})
+    except FileNotFoundError:
+        raise PackagingError(refuse) from None
+    if log_.returncode != 0 or not re.fullmatch(r"[0-9]+", log_.stdout.strip()):
+        raise PackagingError(refuse + f" ({log_.stderr.strip() or 'no commit'})")
+    return int(log_.stdout.strip())
+
+
+def generation_date(epoch: int) -> str:
+    """xs:dateTime in UTC, to the second: 2026-12-16T20:31:58Z."""
+    return datetime.fromtimestamp(epoch, timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+def generation_tool(repo: Path = REPO) -> str:
+    """What made the FMU: this packager at the crate's version, around a hand-written XML, and
+    the compiler of its binaries (cargo's rustc: $RUSTC, else rustc as seen from the build's
+    working directory, so a rust-toolchain file applies as it does to cargo)."""
+    with (repo / "Cargo.toml").open("rb") as f:
+        version = tomllib.load(f)["package"]["version"]
+    rustc = os.environ.get("RUSTC", "rustc")
+    try:
+        proc = subprocess.run([rustc, "--version"], capture_output=True, text=True, cwd=repo,
+                              env=cargo_env("linux64"))
+    except FileNotFoundError:
+        raise PackagingError(f"{rustc} not found: install Rust through rustup") from None
+    if proc.returncode != 0 or not proc.stdout.startswith("rustc "):
+        raise PackagingError(f"{rustc} --version failed: {proc.stderr.strip()}")
+    return (f"hydro-pismc {version} packager (hydro_pismc.package): hand-written modelDescription.xml, "
+            f"binaries by {proc.stdout.strip()}")
+
+
+# The start tag of the root element: attributes in double quotes (a value may hold '>').
+ROOT_TAG = re.compile(r'<fmiModelDescription(?:\s+[\w:.-]+\s*=\s*"[^"]*")*\s*/?>')
+LICENSE_ATTRIBUTE = re.compile(r'(\s+)license\s*=\s*"[^"]*"')
+STAMPED = ("generationTool", "generationDateAndTime")
+
+
+def stamp(xml: bytes, tool: str, date: str) -> bytes:
+    """The packaged modelDescription.xml: the committed bytes with ``generationTool`` and
+    ``generationDateAndTime`` inserted right after the root's ``license`` attribute, each after
+    the same whitespace that precedes ``license`` (one attribute a line stays so). Nothing else
+    changes: the GUID, a hash of the committed text, still names this interface."""
+    text = xml.decode("utf-8")
+    root = ROOT_TAG.search(text)
+    if root is None:
+        raise PackagingError("no <fmiModelDescription ...> start tag with double-quoted attributes")
+    before = ET.fromstring(xml).attrib
+    for name in STAMPED:
+        if name in before:
+            raise PackagingError(f"{name} is written by the packager; remove it from the committed XML")
+    lic = LICENSE_ATTRIBUTE.search(text, root.start(), root.end())
+    if lic is None:
+        raise PackagingError("no license attribute on <fmiModelDescription>")
+    ws = lic.group(1)
+    inserted = f"{ws}generationTool={quoteattr(tool)}{ws}generationDateAndTime={quoteattr(date)}"
+    out = (text[: lic.end()] + inserted + text[lic.end() :]).encode("utf-8")
+    after = ET.fromstring(out).attrib
+    if after != {**before, "generationTool": tool, "generationDateAndTime": date}:
+        raise PackagingError("stamping changed more than generationTool and generationDateAndTime")
+    return out
 
 
 def cargo_build(package: str, crate_dir: Path, profile: str, fmi_platform: str = "linux64", repo: Path = REPO) -> Path:
@@ -219,6 +335,8 @@ def index_html(md: mdx.ModelDescription, fragment: str, summary: dict) -> str:
 version {e(md.version or "")}, GUID <code>{e(md.guid)}</code>. Default experiment: start
 {e(de.get("startTime", "0"))} s, stop {e(de.get("stopTime", "-"))} s, step {e(de.get("stepSize", "-"))} s.
 {counts["input"]} inputs, {counts["output"]} outputs, {counts["parameter"]} parameters.</p>
+<p>{e(md.attributes.get("copyright", ""))}. License: {e(md.attributes.get("license", ""))}.
+Generated {e(md.attributes.get("generationDateAndTime", ""))} by {e(md.attributes.get("generationTool", ""))}.</p>
 
 {strip_leading_comment(fragment)}
 
@@ -278,6 +396,9 @@ def package_one(
         log(f"{ident}: skipped (no crate fmus/{mdx.crate_dir_name(ident)}/Cargo.toml yet)")
         return None
     package, crate_dir = crate
+    check_legal(md, crate_dir)
+    xml = stamp(md.path.read_bytes(), generation_tool(repo), generation_date(source_date_epoch(repo)))
+    packaged = mdx.parse(xml)
     fragment_path = DOCS / f"{ident}.html"
     if not fragment_path.is_file():
         raise PackagingError(f"{ident}: write its documentation fragment {fragment_path}")
@@ -288,7 +409,8 @@ def package_one(
     with tempfile.TemporaryDirectory(prefix=f"package_{ident}_") as tmp:
         stage = Path(tmp) / ident
         (stage / "documentation").mkdir(parents=True)
-        shutil.copyfile(md.path, stage / "modelDescription.xml")
+        (stage / "modelDescription.xml").write_bytes(xml)
+        (stage / "model.png").write_bytes(icon.icon(ident))
         for p, lib in libs.items():
             name = f"{ident}{binaries.PLATFORMS[p][2]}"
             debug = out / "debug" / p / name
@@ -305,7 +427,7 @@ def package_one(
         summary = REFERENCE_RUNS[ident](run_dir, png)
         shrink_png(png)
         (stage / "documentation" / "index.html").write_text(
-            index_html(md, fragment_path.read_text(encoding="utf-8"), summary), encoding="utf-8"
+            index_html(packaged, fragment_path.read_text(encoding="utf-8"), summary), encoding="utf-8"
         )
         target = out / f"{ident}.fmu"
         write_zip(stage, target)
