@@ -19,6 +19,7 @@ EXPECTED_ENTRIES = [
     "binaries/win64/HydraulicManipulator.dll",
     "documentation/index.html",
     "documentation/reference_run.png",
+    "model.png",
     "modelDescription.xml",
 ]
 
@@ -48,9 +49,10 @@ def test_archive_layout_and_fixed_timestamps(plant_fmu):
         so = zf.read("binaries/linux64/HydraulicManipulator.so")
         png = zf.read("documentation/reference_run.png")
         index = zf.read("documentation/index.html").decode("utf-8")
-    # The packaged XML is the source of truth, byte for byte, and the binary carries its GUID.
-    assert xml == (REPO / "modelDescription" / "HydraulicManipulator.xml").read_bytes()
+    # The packaged XML is the committed one plus generationTool and generationDateAndTime
+    # (test_metadata checks that byte for byte, for every FMU); the binary carries its GUID.
     md = mdx.parse(xml)
+    assert md.guid == mdx.parse(REPO / "modelDescription" / "HydraulicManipulator.xml").guid
     assert md.guid.encode() in so
     assert so[:4] == b"\x7fELF"
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
