@@ -254,8 +254,8 @@ def icon(model_identifier: str) -> bytes:
 
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
-    if len(args) != 2:
-        print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+    if len(args) != 2 or args[0] not in DRAW:
+        print(f"usage: python -m hydro_pismc.icon {{{','.join(DRAW)}}} OUT.png", file=sys.stderr)
         return 2
     Path(args[1]).write_bytes(icon(args[0]))
     return 0
