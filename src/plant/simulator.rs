@@ -120,6 +120,13 @@ impl PreparedStep {
             error_control: control.error_control(params),
         }
     }
+
+    /// Whether these constants were prepared for `params` (bit for bit: a NaN parameter, which
+    /// a step then refuses, equals itself here).
+    fn is_for(&self, params: &PlantParams) -> bool {
+        self.params == *params
+            || postcard::to_allocvec(&self.params).ok() == postcard::to_allocvec(params).ok()
+    }
 }
 
 /// What one [`Plant::step`] observed.
@@ -371,7 +378,7 @@ impl Plant {
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
         debug_assert!(
-            prepared.params == self.params,
+            prepared.is_for(&self.params),
             "a PreparedStep of other parameters"
         );
         let (next, report, alpha_m, tau) = self.advance(prepared, h, alpha_m)?;
