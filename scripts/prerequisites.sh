@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # What the build (and, with --test, the test suite) needs beyond Rust, Python 3 and gcc, installed
 # when missing: Debian packages (as root; otherwise this stops at once and prints the command to
-# run) and rustup's Windows target. scripts/setup.sh runs it; zig and cargo-zigbuild come pinned
+# run), rustup's Windows target and the standard library's source (rust-src). scripts/setup.sh
+# runs it; zig and cargo-zigbuild come pinned
 # through requirements.txt into .venv.
 #
 #   bash scripts/prerequisites.sh          # build: bindgen's libclang, MinGW-w64 for win64
@@ -39,8 +40,9 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 
 targets=(x86_64-pc-windows-gnu)
-components=()
-[ "$test_too" -eq 1 ] && components=(rustfmt clippy)
+# rust-src: the packager builds the FMUs' standard library from source (hydro_pismc.package).
+components=(rust-src)
+[ "$test_too" -eq 1 ] && components+=(rustfmt clippy)
 if command -v rustup >/dev/null 2>&1; then
     installed="$(rustup target list --installed)"
     for t in "${targets[@]}"; do
@@ -48,7 +50,7 @@ if command -v rustup >/dev/null 2>&1; then
     done
     installed="$(rustup component list --installed)"
     for c in "${components[@]}"; do
-        grep -q "^$c-" <<<"$installed" || rustup component add "$c"
+        grep -qE "^$c(-|\$)" <<<"$installed" || rustup component add "$c"
     done
 else
     for t in "${targets[@]}"; do
@@ -57,4 +59,8 @@ else
             exit 1
         }
     done
+    [ -d "$(rustc --print sysroot)/lib/rustlib/src/rust/library/std" ] || {
+        echo "[setup] the standard library's source (rustup component rust-src) is missing and there is no rustup to add it" >&2
+        exit 1
+    }
 fi

@@ -78,6 +78,17 @@ BUILDS = {
     "linux64": ("x86_64-unknown-linux-gnu", "x86_64-unknown-linux-gnu.2.17", True, "strip"),
     "win64": ("x86_64-pc-windows-gnu", "x86_64-pc-windows-gnu", False, "x86_64-w64-mingw32-strip"),
 }
+# The FMUs' binaries link a standard library compiled from source (rustup's rust-src) without
+# its backtrace symbolizer (gimli, addr2line, object, miniz_oxide: about 180 KB of every binary).
+# A panic never leaves the binary (the FMI layer catches it and returns fmi2Error with a logged
+# message), so the symbolizer would only ever print a RUST_BACKTRACE to the host's stderr; such a
+# trace now shows addresses, which the unstripped copies in dist/debug resolve. This keeps each
+# FMU under 0.5 MB. -Zbuild-std is unstable: RUSTC_BOOTSTRAP=1 enables it on the same stable
+# toolchain that builds and tests everything else, rather than a second, nightly compiler.
+BUILD_STD = ["-Zbuild-std=std,panic_unwind", "-Zbuild-std-features=panic-unwind"]
+# Their own target directory: a standard library built from source does not mix with rustup's
+# in one directory (every alternation would rebuild every crate).
+FMU_TARGET_DIR = Path("target") / "fmu"
 # 1980-01-01 00:00:00, the earliest time a zip entry can carry.
 ZIP_TIME = (1980, 1, 1, 0, 0, 0)
 
@@ -100,6 +111,7 @@ def check_platform() -> None:
 def cargo_env(fmi_platform: str) -> dict[str, str]:
     """The environment of the cargo build for one platform."""
     env = dict(os.environ)
+    env["RUSTC_BOOTSTRAP"] = "1"  # for BUILD_STD only
     # cargo-zigbuild and zig (PyPI's ziglang, `python -m ziglang`) come from this interpreter's venv.
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
     if fmi_platform == "win64":
@@ -230,6 +242,7 @@ def cargo_build(package: str, crate_dir: Path, profile: str, fmi_platform: str =
     triple, cargo_target, zig, _ = BUILDS[fmi_platform]
     suffix = binaries.PLATFORMS[fmi_platform][2]
     cmd = ["cargo", "zigbuild" if zig else "build", "--target", cargo_target, "-p", package,
+           *BUILD_STD, "--target-dir", str(repo / FMU_TARGET_DIR),
            "--manifest-path", str(repo / "Cargo.toml"), "--message-format=json-render-diagnostics"]
     if profile == "release":
         cmd.insert(2, "--release")

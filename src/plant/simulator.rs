@@ -104,7 +104,9 @@ impl StepControl {
 /// and the tolerance stay (an FMU caches one; each step would otherwise rebuild them).
 #[derive(Clone, Copy, Debug)]
 pub struct PreparedStep {
-    /// The parameters these constants are for (checked in debug builds).
+    /// The parameters these constants are for (checked in debug builds only: a release build
+    /// keeps the struct small, as it is read every step).
+    #[cfg(debug_assertions)]
     params: PlantParams,
     dynamics: Dynamics,
     control: StepControl,
@@ -114,6 +116,7 @@ pub struct PreparedStep {
 impl PreparedStep {
     pub fn new(params: &PlantParams, control: &StepControl) -> Self {
         PreparedStep {
+            #[cfg(debug_assertions)]
             params: *params,
             dynamics: Dynamics::new(params),
             control: *control,
@@ -123,6 +126,7 @@ impl PreparedStep {
 
     /// Whether these constants were prepared for `params` (bit for bit: a NaN parameter, which
     /// a step then refuses, equals itself here).
+    #[cfg(debug_assertions)]
     fn is_for(&self, params: &PlantParams) -> bool {
         self.params == *params
             || postcard::to_allocvec(&self.params).ok() == postcard::to_allocvec(params).ok()
@@ -377,7 +381,8 @@ impl Plant {
         prepared: &PreparedStep,
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
-        debug_assert!(
+        #[cfg(debug_assertions)]
+        assert!(
             prepared.is_for(&self.params),
             "a PreparedStep of other parameters"
         );
