@@ -114,9 +114,15 @@ def test_debug_copy_beside_dist_has_debug_info_and_the_same_code(model, platform
     assert (tmp_path / "again").read_bytes() == extracted[(model, platform)].read_bytes()
 
 
-def test_fmu_sizes(capsys):
-    for model in MODELS:
-        print(f"{model}.fmu: {(DIST / f'{model}.fmu').stat().st_size} bytes")
+# Issue 13: an FMU with both platforms' binaries stays at most 0.5 MB (10^6 / 2 bytes).
+MAX_FMU_BYTES = 500_000
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_fmu_size_is_at_most_half_a_megabyte(model):
+    size = (DIST / f"{model}.fmu").stat().st_size
+    print(f"{model}.fmu: {size} bytes")
+    assert size <= MAX_FMU_BYTES, f"{model}.fmu is {size} bytes, over {MAX_FMU_BYTES}"
 
 
 # -- win64 under Wine ------------------------------------------------------------------------
