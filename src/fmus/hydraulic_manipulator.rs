@@ -13,7 +13,7 @@ use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
 use crate::plant::{
     equilibrium, motor_acceleration_and_link_torque, substep_budget, JointLimits, Plant,
-    PlantParams, PreparedStep, StepControl,
+    PlantParams, PoseTrig, PreparedStep, StepControl,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -56,6 +56,10 @@ pub struct HydraulicManipulator {
     /// after any of them is set. Derived, so not part of the FMU state.
     #[serde(skip)]
     prepared: Option<PreparedStep>,
+    /// The link angles' sines and cosines at the current state, from the last step (the plant
+    /// uses them only if they are of the current angles, so nothing need invalidate them).
+    #[serde(skip)]
+    pose: Option<PoseTrig>,
 }
 
 /// The step's constants for these parameters, max_step and tolerance.
@@ -134,6 +138,7 @@ impl FmuModel for HydraulicManipulator {
             limit_excursion: [false; 3],
             pressure_saturated: [false; 3],
             prepared: None,
+            pose: None,
         }
     }
 
@@ -253,9 +258,9 @@ impl FmuModel for HydraulicManipulator {
         let prepared = self
             .prepared
             .get_or_insert_with(|| prepare(params, max_step, tolerance));
-        let (report, alpha_m, tau) = self
+        let stepped = self
             .plant
-            .step_prepared(h, prepared, Some(alpha_m))
+            .step_prepared(h, prepared, Some(alpha_m), self.pose)
             .map_err(|e| {
                 let message = format!(
                     "{e}: the state stays at t = {time} (theta_m = {:?}); inputs u = {:?} V",
@@ -268,8 +273,9 @@ impl FmuModel for HydraulicManipulator {
                     Failure::error(message)
                 }
             })?;
-        self.publish(alpha_m, tau);
-        self.report_edges(time + h, report.pressure_saturated, log);
+        self.pose = Some(stepped.pose);
+        self.publish(stepped.alpha_m, stepped.tau);
+        self.report_edges(time + h, stepped.report.pressure_saturated, log);
         Ok(())
     }
 

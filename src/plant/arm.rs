@@ -20,7 +20,79 @@ pub struct ArmDynamics {
     pub g: Vector3<f64>,
 }
 
-/// The sines and cosines §2 uses (s2, c2, s23, c23, s3, c3), computed once.
+/// The sines and cosines of the link angles θ2 and θ3, the pose's only trigonometry, with the
+/// angles they are of: a pose nearby is evaluated from them by angle addition ([`PoseTrig::near`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseTrig {
+    theta2: f64,
+    theta3: f64,
+    s2: f64,
+    c2: f64,
+    s3: f64,
+    c3: f64,
+}
+
+/// Largest |δ| that [`PoseTrig::near`] takes by angle addition (its series is then exact to
+/// below an ulp); farther poses get their own sin and cos.
+const NEAR: f64 = 1.0 / 64.0;
+
+impl PoseTrig {
+    /// sin and cos of θ2 and θ3 (link angles).
+    pub fn of(theta: &Vector3<f64>) -> Self {
+        // The libm crate (musl's algorithms in Rust, < 1 ulp) rather than the host's libm: the
+        // plant's arithmetic then does not depend on the host's libm or on which sincos build it
+        // picks for the CPU.
+        let (s2, c2) = libm::sincos(theta[1]);
+        let (s3, c3) = libm::sincos(theta[2]);
+        Self {
+            theta2: theta[1],
+            theta3: theta[2],
+            s2,
+            c2,
+            s3,
+            c3,
+        }
+    }
+
+    /// Whether these are the sines and cosines of exactly these link angles.
+    pub fn is_of(&self, theta: &Vector3<f64>) -> bool {
+        self.theta2 == theta[1] && self.theta3 == theta[2]
+    }
+
+    /// sin and cos at link angles θ near these: sin(a + δ) = sin a cos δ + cos a sin δ (and cos
+    /// likewise) with cos δ and sin δ from their series, for |δ| ≤ [`NEAR`]; the RK4 stages of a
+    /// sub-step lie a few 1e-4 rad from its start. Within a few ulp of [`PoseTrig::of`], at a
+    /// fraction of its cost; an angle farther away gets its own sin and cos.
+    pub fn near(&self, theta: &Vector3<f64>) -> Self {
+        let (s2, c2) = shifted(self.s2, self.c2, theta[1] - self.theta2)
+            .unwrap_or_else(|| libm::sincos(theta[1]));
+        let (s3, c3) = shifted(self.s3, self.c3, theta[2] - self.theta3)
+            .unwrap_or_else(|| libm::sincos(theta[2]));
+        Self {
+            theta2: theta[1],
+            theta3: theta[2],
+            s2,
+            c2,
+            s3,
+            c3,
+        }
+    }
+}
+
+/// (sin(a + δ), cos(a + δ)) from (sin a, cos a) for |δ| ≤ [`NEAR`] (None beyond it, or NaN): the
+/// series to δ⁶ leave a remainder below δ⁸/8! < 1e-19.
+#[inline]
+fn shifted(s: f64, c: f64, delta: f64) -> Option<(f64, f64)> {
+    if delta.abs() > NEAR || delta.is_nan() {
+        return None;
+    }
+    let d2 = delta * delta;
+    let cos_d = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)));
+    let sin_d = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))));
+    Some((s * cos_d + c * sin_d, c * cos_d - s * sin_d))
+}
+
+/// The sines and cosines §2 uses (s2, c2, s23, c23, s3, c3), computed once per evaluation.
 #[derive(Clone, Copy, Debug)]
 struct Trig {
     s2: f64,
@@ -33,13 +105,12 @@ struct Trig {
 
 impl Trig {
     fn new(theta: &Vector3<f64>) -> Self {
-        // The libm crate (musl's algorithms in Rust, < 1 ulp) rather than the host's libm: the
-        // plant's arithmetic then does not depend on the host's libm version or on which
-        // sincos build it picks for the CPU, and the step is 4 % faster (245 -> 235 ns).
-        let (s2, c2) = libm::sincos(theta[1]);
-        let (s3, c3) = libm::sincos(theta[2]);
-        // Angle addition instead of a third sin_cos: same accuracy (a few ulp), ~15% faster
-        // derivatives.
+        Self::from_pose(&PoseTrig::of(theta))
+    }
+
+    fn from_pose(p: &PoseTrig) -> Self {
+        let (s2, c2, s3, c3) = (p.s2, p.c2, p.s3, p.c3);
+        // Angle addition instead of a third sin_cos: same accuracy (a few ulp), and cheaper.
         let s23 = s2 * c3 + c2 * s3;
         let c23 = c2 * c3 - s2 * s3;
         Self {
@@ -149,7 +220,12 @@ impl ArmCoefficients {
 
     /// M(θ), c(θ, θ̇), g(θ) in one pass: the hot path of the plant (no allocation, one trig set).
     pub fn evaluate(&self, theta: &Vector3<f64>, omega: &Vector3<f64>) -> ArmDynamics {
-        let t = Trig::new(theta);
+        self.evaluate_at(&PoseTrig::of(theta), omega)
+    }
+
+    /// [`ArmCoefficients::evaluate`] with the pose's sines and cosines given.
+    pub fn evaluate_at(&self, pose: &PoseTrig, omega: &Vector3<f64>) -> ArmDynamics {
+        let t = Trig::from_pose(pose);
         let (m, d2, d3, hh) = self.mass_and_partials(&t);
         ArmDynamics {
             m,

@@ -9,7 +9,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::actuator::{flow_gain_from, orifice_coefficient, spool_displacement};
-use super::arm::{gravity, ArmCoefficients, ArmDynamics};
+use super::arm::{gravity, ArmCoefficients, ArmDynamics, PoseTrig};
 use super::linalg::solve_waist_decoupled;
 use super::params::{ActuatorParams, PlantParams};
 use super::state::PlantState;
@@ -88,9 +88,24 @@ impl Dynamics {
 
     /// θ̈m together with the arm terms it was computed from.
     fn acceleration_and_arm(&self, x: &PlantState) -> (Vector3<f64>, ArmDynamics) {
+        let pose = PoseTrig::of(&(x.theta_m * self.actuator.ng));
+        self.acceleration_and_arm_at(x, &pose)
+    }
+
+    /// The link angles' sines and cosines at `x` (for [`Dynamics::derivatives_near`]).
+    pub fn pose(&self, x: &PlantState) -> PoseTrig {
+        PoseTrig::of(&(x.theta_m * self.actuator.ng))
+    }
+
+    /// θ̈m and M, c, g at `x` with the pose's sines and cosines given.
+    fn acceleration_and_arm_at(
+        &self,
+        x: &PlantState,
+        pose: &PoseTrig,
+    ) -> (Vector3<f64>, ArmDynamics) {
         let a = &self.actuator;
         let ng = a.ng;
-        let arm = self.arm.evaluate(&(x.theta_m * ng), &(x.omega_m * ng));
+        let arm = self.arm.evaluate_at(pose, &(x.omega_m * ng));
         let lhs = reflected_inertia(&arm.m, ng, a.jm);
         let cube = x.theta_m.map(|t| t * t * t);
         let rhs = x.p_l * a.dm
@@ -138,6 +153,44 @@ impl Dynamics {
             omega_m: self.motor_acceleration(x),
             p_l: self.pressure_rate(x, u),
         }
+    }
+
+    /// [`Dynamics::derivatives`] at a state `x` near the pose `base` (an RK4 stage near its
+    /// sub-step's start): the link angles' sines and cosines by angle addition from `base`
+    /// ([`PoseTrig::near`]), equal to a direct evaluation to a few ulp.
+    pub fn derivatives_near(
+        &self,
+        x: &PlantState,
+        u: &Vector3<f64>,
+        base: &PoseTrig,
+    ) -> PlantState {
+        let pose = base.near(&(x.theta_m * self.actuator.ng));
+        PlantState {
+            theta_m: x.omega_m,
+            omega_m: self.acceleration_and_arm_at(x, &pose).0,
+            p_l: self.pressure_rate(x, u),
+        }
+    }
+
+    /// [`Dynamics::derivatives_and_link_torque`] that also returns the pose's sines and cosines
+    /// (the next step's base for [`Dynamics::derivatives_near`]).
+    pub fn derivatives_link_torque_and_pose(
+        &self,
+        x: &PlantState,
+        u: &Vector3<f64>,
+    ) -> (PlantState, Vector3<f64>, PoseTrig) {
+        let pose = self.pose(x);
+        let (alpha_m, arm) = self.acceleration_and_arm_at(x, &pose);
+        let tau = arm.m * (alpha_m * self.actuator.ng) + arm.c + arm.g;
+        (
+            PlantState {
+                theta_m: x.omega_m,
+                omega_m: alpha_m,
+                p_l: self.pressure_rate(x, u),
+            },
+            tau,
+            pose,
+        )
     }
 }
 

@@ -22,7 +22,7 @@ mod simulator;
 pub use actuator::{flow_gain, pressure_saturated, spool_displacement, third_order, ThirdOrder};
 pub use arm::{
     christoffel, coriolis, evaluate, gravity, gravity_hat, gravity_jacobian, mass_matrix,
-    ArmCoefficients, ArmDynamics,
+    ArmCoefficients, ArmDynamics, PoseTrig,
 };
 pub use dynamics::{
     derivatives, equilibrium, link_torque, motor_acceleration, motor_acceleration_and_link_torque,
@@ -30,5 +30,7 @@ pub use dynamics::{
 };
 pub use integrator::{integrate, integrate_controlled, rk4_step, substep_count, ErrorControl};
 pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};
-pub use simulator::{substep_budget, Plant, PlantError, PreparedStep, StepControl, StepReport};
+pub use simulator::{
+    substep_budget, Plant, PlantError, PreparedStep, StepControl, StepReport, Stepped,
+};
 pub use state::PlantState;

@@ -6,6 +6,7 @@ use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::actuator::{pressure_saturated, spool_displacement};
+use super::arm::PoseTrig;
 use super::dynamics::{equilibrium, link_torque, motor_acceleration, Dynamics};
 use super::integrator::{integrate_controlled, integrate_from, ControlFailure, ErrorControl};
 use super::params::{JointLimits, PlantParams};
@@ -258,9 +259,8 @@ fn finish(
     ps: f64,
     substeps: usize,
     rejected: usize,
-    alpha_m: Vector3<f64>,
-    tau: Vector3<f64>,
-) -> Result<(PlantState, StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+    (alpha_m, tau, pose): (Vector3<f64>, Vector3<f64>, PoseTrig),
+) -> Result<(PlantState, Stepped), PlantError> {
     // No short circuit: the 15 tests vectorise.
     let all_finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
     let finite = all_finite(next.theta_m.as_slice())
@@ -277,7 +277,26 @@ fn finish(
         substeps,
         rejected,
     };
-    Ok((next, report, alpha_m, tau))
+    Ok((
+        next,
+        Stepped {
+            report,
+            alpha_m,
+            tau,
+            pose,
+        },
+    ))
+}
+
+/// What a step gives besides the new state: its report, θ̈m and the link torque T at the new
+/// state (an FMU's held outputs), and the link angles' sines and cosines there (the next step's
+/// base for its RK4 stages: hand it back to [`Plant::step_prepared`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Stepped {
+    pub report: StepReport,
+    pub alpha_m: Vector3<f64>,
+    pub tau: Vector3<f64>,
+    pub pose: PoseTrig,
 }
 
 /// The integrated plant with its input held between steps (zero-order hold).
@@ -370,35 +389,40 @@ impl Plant {
         alpha_m: Option<Vector3<f64>>,
     ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
         let prepared = PreparedStep::new(&self.params, control);
-        self.step_prepared(h, &prepared, alpha_m)
+        self.step_prepared(h, &prepared, alpha_m, None)
+            .map(|s| (s.report, s.alpha_m, s.tau))
     }
 
     /// [`Plant::step_with_outputs`] with the step's constants prepared for `self.params`
-    /// (a caller stepping many times with the same parameters keeps one [`PreparedStep`]).
+    /// (a caller stepping many times with the same parameters keeps one [`PreparedStep`]) and,
+    /// when the caller holds them, the link angles' sines and cosines at the current state
+    /// (the last step's [`Stepped::pose`]; used only if they are of the current angles).
     pub fn step_prepared(
         &mut self,
         h: f64,
         prepared: &PreparedStep,
         alpha_m: Option<Vector3<f64>>,
-    ) -> Result<(StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+        pose: Option<PoseTrig>,
+    ) -> Result<Stepped, PlantError> {
         #[cfg(debug_assertions)]
         assert!(
             prepared.is_for(&self.params),
             "a PreparedStep of other parameters"
         );
-        let (next, report, alpha_m, tau) = self.advance(prepared, h, alpha_m)?;
+        let (next, stepped) = self.advance(prepared, h, alpha_m, pose)?;
         self.state = next;
-        Ok((report, alpha_m, tau))
+        Ok(stepped)
     }
 
     /// The step itself on the prepared right-hand side of `self.params`, without committing it:
-    /// the new state, its report, θ̈m and T there.
+    /// the new state, and what it gives besides.
     fn advance(
         &self,
         prepared: &PreparedStep,
         h: f64,
         alpha_m: Option<Vector3<f64>>,
-    ) -> Result<(PlantState, StepReport, Vector3<f64>, Vector3<f64>), PlantError> {
+        pose: Option<PoseTrig>,
+    ) -> Result<(PlantState, Stepped), PlantError> {
         let PreparedStep {
             dynamics,
             control,
@@ -426,8 +450,9 @@ impl Plant {
             }
         });
         if h == 0.0 {
-            let (alpha_m, tau) = dynamics.motor_acceleration_and_link_torque(&self.state);
-            return finish(self.state, &side, a.ps, 0, 0, alpha_m, tau);
+            let (_, tau, pose) = dynamics.derivatives_link_torque_and_pose(&self.state, &u);
+            let alpha_m = dynamics.motor_acceleration(&self.state);
+            return finish(self.state, &side, a.ps, 0, 0, (alpha_m, tau, pose));
         }
         let budget = substep_budget(h);
         // The grid of max_step: no division when h ≤ max_step (the usual co-simulation step).
@@ -442,15 +467,21 @@ impl Plant {
         } else {
             super::integrator::substep_count(h, max_step)
         };
+        // The RK4 stages lie near the step's start: their sines and cosines by angle addition
+        // from the start's (module `arm`, `PoseTrig::near`); each new state gets its own.
+        let base = match pose {
+            Some(p) if p.is_of(&(self.state.theta_m * a.ng)) => p,
+            _ => dynamics.pose(&self.state),
+        };
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives(&PlantState::from_vector(v), &u)
+                .derivatives_near(&PlantState::from_vector(v), &u, &base)
                 .to_vector()
         };
         let fsal = |v: &SVector<f64, 9>| {
             let x = PlantState::from_vector(v);
-            let (slope, tau) = dynamics.derivatives_and_link_torque(&x, &u);
-            (slope.to_vector(), (slope.omega_m, tau))
+            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&x, &u);
+            (slope.to_vector(), (slope.omega_m, tau, pose))
         };
         // The valve clamp's kink: a joint's pressure margin Ps − sgn(xv) PL changes sign.
         let kink = |y: &SVector<f64, 9>, next: &SVector<f64, 9>| {
@@ -494,18 +525,14 @@ impl Plant {
             budget,
         );
         match run {
-            Ok(done) => {
-                let (alpha_m, tau) = done.at_end;
-                finish(
-                    PlantState::from_vector(&done.y),
-                    &side,
-                    a.ps,
-                    done.substeps,
-                    done.rejected,
-                    alpha_m,
-                    tau,
-                )
-            }
+            Ok(done) => finish(
+                PlantState::from_vector(&done.y),
+                &side,
+                a.ps,
+                done.substeps,
+                done.rejected,
+                done.at_end,
+            ),
             Err(ControlFailure::NonFinite) => Err(PlantError::NonFinite),
             Err(ControlFailure::TooMuchWork { at, dt, .. }) => {
                 let there = dynamics.stiffness(&PlantState::from_vector(&at), &u);
