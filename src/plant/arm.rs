@@ -54,6 +54,11 @@ impl PoseTrig {
         }
     }
 
+    /// [sin θ2, cos θ2, sin θ3, cos θ3].
+    pub fn sin_cos(&self) -> [f64; 4] {
+        [self.s2, self.c2, self.s3, self.c3]
+    }
+
     /// Whether these are the sines and cosines of exactly these link angles.
     pub fn is_of(&self, theta: &Vector3<f64>) -> bool {
         self.theta2 == theta[1] && self.theta3 == theta[2]
