@@ -348,9 +348,13 @@ impl Plant {
         }
         let dynamics = Dynamics::new(&self.params);
         let u = self.u;
+        // The same right-hand side as the controlled step's stages (sines and cosines by angle
+        // addition from the step's start), so the two agree bit for bit where the error
+        // estimate accepts a single sub-step.
+        let base = dynamics.pose(&self.state);
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives(&PlantState::from_vector(v), &u)
+                .derivatives_near(&PlantState::from_vector(v), &u, &base)
                 .to_vector()
         };
         let (v, n) = if h == 0.0 {
