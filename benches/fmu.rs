@@ -65,6 +65,31 @@ fn bench(c: &mut Criterion) {
             criterion::BatchSize::SmallInput,
         )
     });
+    // The same step in a running simulation: one instance stepped on and on (its data stay in
+    // cache, as in a co-simulation), the input a ±0.5 V square wave reversing every 0.2 s, so
+    // the arm keeps moving; a fresh copy per batch of at most 4e4 steps (4 s) keeps the state in
+    // the usual range. The bench above times the first step of a freshly copied instance.
+    let u_in = vrs::<HydraulicManipulator>(&["u"]);
+    c.bench_function("HydraulicManipulator doStep, running (h = 1e-4)", |b| {
+        b.iter_custom(|iters| {
+            let mut total = std::time::Duration::ZERO;
+            let mut done = 0;
+            while done < iters {
+                let n = (iters - done).min(40_000);
+                let mut p = copy(&plant);
+                let start = std::time::Instant::now();
+                for k in 0..n {
+                    let s = if (k / 2000) % 2 == 0 { 0.5 } else { -0.5 };
+                    p.set_reals(&u_in, &[s, -s, s]).unwrap();
+                    p.do_step(black_box(t + k as f64 * h), black_box(h))
+                        .unwrap();
+                }
+                total += start.elapsed();
+                done += n;
+            }
+            total
+        })
+    });
     let ctrl = copy(&warm.ctrl);
     c.bench_function("PismcController doStep (continuous law)", |b| {
         b.iter_batched_ref(
