@@ -2,6 +2,13 @@
 //! and the median of 7 batches of 400,000 calls, in ns per call. On a shared machine the fastest
 //! batch is the figure least disturbed by other tenants; criterion (`--bench fmu`) gives medians
 //! with a setup per sample, which this machine's caches feel.
+//!
+//! It calls the ABI shims directly (`abi::get_real`, `abi::get_fmu_state`, `abi::free_fmu_state`):
+//! the one bench with `unsafe` (README, "Where `unsafe` lives").
+
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(clippy::undocumented_unsafe_blocks)]
+#![deny(clippy::multiple_unsafe_ops_per_block)]
 
 mod common;
 
@@ -95,7 +102,8 @@ fn main() {
     report(
         "PismcController fmi2GetReal (12 outputs) via the ABI",
         |_| {
-            // SAFETY: the buffers hold 12 values each.
+            // SAFETY: `abi::get_real`'s contract: `outputs` holds 12 value references and `y`
+            // room for 12 Reals, two distinct arrays.
             let s = unsafe {
                 abi::get_real::<Controller>(handle, outputs.as_ptr(), 12, y.as_mut_ptr())
             };
@@ -135,7 +143,8 @@ fn fmu_states() {
     let mut states: Vec<fmi2FMUstate> = (0..STATES)
         .map(|_| {
             let mut s: fmi2FMUstate = std::ptr::null_mut();
-            // SAFETY: `s` is a valid out-pointer.
+            // SAFETY: `abi::get_fmu_state`'s contract: `&mut s` points to an `fmi2FMUstate`,
+            // NULL (a new state is asked for), used by nothing else during the call.
             assert_eq!(unsafe { abi::get_fmu_state::<Plant>(handle, &mut s) }, 0);
             s
         })
@@ -143,7 +152,8 @@ fn fmu_states() {
     let started = Instant::now();
     for s in states.iter_mut() {
         assert_eq!(abi::set_fmu_state::<Plant>(handle, *s), 0);
-        // SAFETY: `s` is a valid pointer to a state of this instance.
+        // SAFETY: `abi::free_fmu_state`'s contract: `s` points to an `fmi2FMUstate` (one of this
+        // instance's), used by nothing else during the call.
         assert_eq!(unsafe { abi::free_fmu_state::<Plant>(handle, s) }, 0);
     }
     let per_state = started.elapsed().as_secs_f64() * 1e9 / STATES as f64;

@@ -78,7 +78,9 @@ impl Fmu {
             md.model_identifier,
             std::env::consts::DLL_EXTENSION
         ));
-        // SAFETY: loading an FMU binary runs its initialisers; that is what an importer does.
+        // SAFETY: loading a library runs its initialisers and trusts its symbols' signatures: an
+        // FMU binary is loaded to be trusted so, which is what an importer does (the ones used
+        // are checked present below; a missing one would panic, not be called).
         let binding = unsafe { Fmi2Binding::new(&so) }
             .map_err(|e| format!("{}: cannot load: {e}", so.display()))?;
         for (name, missing) in [
@@ -156,7 +158,9 @@ impl Instance {
         });
         let cname = CString::new(name).map_err(|_| "instance name contains NUL")?;
         let guid = CString::new(fmu.md.guid.as_str()).map_err(|_| "GUID contains NUL")?;
-        // SAFETY: every pointer is valid for the call; the callbacks outlive the instance.
+        // SAFETY: the three strings are live `CString`s, `callbacks` a boxed
+        // `fmi2CallbackFunctions` kept in the instance (it outlives it, as fmi2Instantiate asks),
+        // its logger fmi-sys's handler, which needs no environment.
         let comp = unsafe {
             fmu.binding.fmi2Instantiate(
                 cname.as_ptr(),
@@ -208,30 +212,33 @@ impl Instance {
         let bad = |e: &dyn std::fmt::Display| format!("{name} = {value:?}: {e}");
         let vr = [v.value_reference];
         let b = &self.fmu.binding;
-        // SAFETY: one value reference and one value, valid for the call.
-        let status = unsafe {
-            match v.value_type {
-                ValueType::Real => {
-                    let x: f64 = value.parse().map_err(|e| bad(&e))?;
-                    b.fmi2SetReal(self.comp, vr.as_ptr(), 1, &x)
-                }
-                ValueType::Integer => {
-                    let x: i32 = value.parse().map_err(|e| bad(&e))?;
-                    b.fmi2SetInteger(self.comp, vr.as_ptr(), 1, &x)
-                }
-                ValueType::Boolean => {
-                    let x: c::fmi2Boolean = match value {
-                        "true" | "1" => 1,
-                        "false" | "0" => 0,
-                        _ => return Err(bad(&"not a Boolean (true/false/1/0)")),
-                    };
-                    b.fmi2SetBoolean(self.comp, vr.as_ptr(), 1, &x)
-                }
-                ValueType::String => {
-                    let s = CString::new(value).map_err(|e| bad(&e))?;
-                    let p = s.as_ptr();
-                    b.fmi2SetString(self.comp, vr.as_ptr(), 1, &p)
-                }
+        // Each call below: `self.comp` is a live instance of this binding's library (made in
+        // `new`, freed only on drop), `vr` one value reference and `x` one value.
+        let status = match v.value_type {
+            ValueType::Real => {
+                let x: f64 = value.parse().map_err(|e| bad(&e))?;
+                // SAFETY: a live instance, one reference and one Real (above).
+                unsafe { b.fmi2SetReal(self.comp, vr.as_ptr(), 1, &x) }
+            }
+            ValueType::Integer => {
+                let x: i32 = value.parse().map_err(|e| bad(&e))?;
+                // SAFETY: a live instance, one reference and one Integer (above).
+                unsafe { b.fmi2SetInteger(self.comp, vr.as_ptr(), 1, &x) }
+            }
+            ValueType::Boolean => {
+                let x: c::fmi2Boolean = match value {
+                    "true" | "1" => 1,
+                    "false" | "0" => 0,
+                    _ => return Err(bad(&"not a Boolean (true/false/1/0)")),
+                };
+                // SAFETY: a live instance, one reference and one Boolean (above).
+                unsafe { b.fmi2SetBoolean(self.comp, vr.as_ptr(), 1, &x) }
+            }
+            ValueType::String => {
+                let s = CString::new(value).map_err(|e| bad(&e))?;
+                let p = s.as_ptr();
+                // SAFETY: a live instance, one reference and one String, `s` alive for the call.
+                unsafe { b.fmi2SetString(self.comp, vr.as_ptr(), 1, &p) }
             }
         };
         check(status, &format!("fmi2Set {name} = {value}"), &self.name)
@@ -247,30 +254,28 @@ impl Instance {
     /// setupExperiment(start, no tolerance, no stop), enter and exit initialization mode.
     pub fn initialize(&mut self, start_time: f64) -> Result<(), String> {
         let b = &self.fmu.binding;
-        // SAFETY: a live instance.
-        unsafe {
-            check(
-                b.fmi2SetupExperiment(self.comp, 0, 0.0, start_time, 0, 0.0),
-                "fmi2SetupExperiment",
-                &self.name,
-            )?;
-            check(
-                b.fmi2EnterInitializationMode(self.comp),
-                "fmi2EnterInitializationMode",
-                &self.name,
-            )?;
-            check(
-                b.fmi2ExitInitializationMode(self.comp),
-                "fmi2ExitInitializationMode",
-                &self.name,
-            )
-        }
+        // SAFETY: `self.comp` is a live instance of this binding's library (made in `new`, freed
+        // only on drop); the other arguments are scalars.
+        let s = unsafe { b.fmi2SetupExperiment(self.comp, 0, 0.0, start_time, 0, 0.0) };
+        check(s, "fmi2SetupExperiment", &self.name)?;
+        // SAFETY: a live instance (as above).
+        let s = unsafe { b.fmi2EnterInitializationMode(self.comp) };
+        check(s, "fmi2EnterInitializationMode", &self.name)?;
+        // SAFETY: a live instance (as above).
+        let s = unsafe { b.fmi2ExitInitializationMode(self.comp) };
+        check(s, "fmi2ExitInitializationMode", &self.name)
     }
 
     #[inline]
     pub fn get_reals(&self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
-        debug_assert_eq!(vrs.len(), values.len());
-        // SAFETY: both slices have vrs.len() elements.
+        // Checked in release builds too: the FMU writes `vrs.len()` values into `values`.
+        assert_eq!(
+            vrs.len(),
+            values.len(),
+            "fmi2GetReal: one value per reference"
+        );
+        // SAFETY: a live instance (made in `new`, freed only on drop); both slices have
+        // `vrs.len()` elements (asserted above).
         let s = unsafe {
             self.fmu
                 .binding
@@ -281,8 +286,14 @@ impl Instance {
 
     #[inline]
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        debug_assert_eq!(vrs.len(), values.len());
-        // SAFETY: both slices have vrs.len() elements.
+        // Checked in release builds too: the FMU reads `vrs.len()` values from `values`.
+        assert_eq!(
+            vrs.len(),
+            values.len(),
+            "fmi2SetReal: one value per reference"
+        );
+        // SAFETY: a live instance (made in `new`, freed only on drop); both slices have
+        // `vrs.len()` elements (asserted above).
         let s = unsafe {
             self.fmu
                 .binding
@@ -293,7 +304,7 @@ impl Instance {
 
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        // SAFETY: a live instance.
+        // SAFETY: a live instance (made in `new`, freed only on drop); scalars otherwise.
         let s = unsafe { self.fmu.binding.fmi2DoStep(self.comp, t, h, 1) };
         if s == c::fmi2Status_fmi2OK {
             return Ok(()); // the hot path: no message is formatted
@@ -305,7 +316,9 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         // fmi2FreeInstance is allowed in every state (an instance in the error state refuses
-        // fmi2Terminate). SAFETY: the instance is live and freed once.
+        // fmi2Terminate).
+        // SAFETY: `self.comp` is live (made in `new`) and freed here once, by the only owner;
+        // nothing uses it afterwards.
         unsafe { self.fmu.binding.fmi2FreeInstance(self.comp) }
     }
 }

@@ -15,6 +15,13 @@
 //! `--batch` loads the FMUs once and reads one scenario per line of standard input (the scenario
 //! options above, whitespace-separated); it prints one JSON object per line: the scenario's
 //! metrics and timings, or `"ok": false` and the error. The sweep tool drives it this way.
+//!
+//! Its `unsafe` is in `fmu.rs` only: loading the binary and calling the fmi2* functions through
+//! fmi-sys's `Fmi2Binding` (README, "Where `unsafe` lives").
+
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(clippy::undocumented_unsafe_blocks)]
+#![deny(clippy::multiple_unsafe_ops_per_block)]
 
 mod closed_loop;
 mod fmu;

@@ -1,9 +1,28 @@
 //! The C ABI, written once for every FMU. `export_fmu!(Model)` in an FMU's cdylib expands to the
 //! full set of FMI 2.0 common and co-simulation functions, each forwarding to a generic shim here.
 //!
-//! This is the only place with `unsafe` pointer handling. Every shim checks its pointers, turns
-//! them into slices, and runs the safe [`Instance`] method inside `catch_unwind`, so no panic
-//! crosses the ABI: a panic is logged, the instance enters the error state, and fmi2Error returns.
+//! This is the only place that reads or writes memory behind a caller's pointer. Every shim checks
+//! its pointers, turns them into slices, and runs the safe [`Instance`] method inside
+//! `catch_unwind`, so no panic crosses the ABI: a panic is logged, the instance enters the error
+//! state, and fmi2Error returns.
+//!
+//! # Where `unsafe` is
+//!
+//! With [`logging`](super::logging) (the call of the host's logger callback and `Logger: Send`),
+//! this file holds all of the library's `unsafe` (README, "Where `unsafe` lives";
+//! `tests/unsafe_locations.rs` keeps the list true). Each operation sits in its own `unsafe { }`
+//! block with a `// SAFETY:` comment (`unsafe_op_in_unsafe_fn`,
+//! `clippy::undocumented_unsafe_blocks` and `clippy::multiple_unsafe_ops_per_block` are denied):
+//! - the private pointer helpers `slice`, `slice_mut` (output arrays as `MaybeUninit<T>`: the
+//!   standard does not ask the caller to initialize them) and `string` make the slices and
+//!   strings; the shims' other operations are `ptr::as_ref`/`as_mut` of single in/out pointers
+//!   (the callback struct, `*FMUstate`) and `ptr::write` of single out-values (a size, a status);
+//! - each `pub unsafe fn` shim states in `# Safety` the FMI 2.0 contract its arguments meet;
+//! - an export of [`export_fmu!`](crate::export_fmu) is `unsafe extern "C"` exactly when it
+//!   reads or writes through a pointer argument, and its one `unsafe` block passes its own
+//!   contract on to the shim. The others take only the handle and FMU state tokens (looked up in
+//!   the registries, never dereferenced), scalars and pointers they ignore: they are safe
+//!   `extern "C"` functions.
 
 use super::instance::{Failure, Instance, Kind, Status};
 use super::logging::Logger;
@@ -11,6 +30,7 @@ use super::model::FmuModel;
 use super::registry::{self, Freed, Refusal};
 use fmi_sys::fmi2::*;
 use std::ffi::CStr;
+use std::mem::MaybeUninit;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 pub const TYPES_PLATFORM: &CStr = c"default";
@@ -85,8 +105,11 @@ pub fn with_instance<M: FmuModel>(
     }
 }
 
+/// The caller's array `ptr[0..n]`; NULL with `n > 0` is refused, and `n == 0` needs no pointer.
+///
 /// # Safety
-/// `ptr` must be NULL or point to `n` readable `T`.
+/// `ptr` must be NULL or point to `n` initialized, aligned `T` that nothing writes while `'a`
+/// lasts (the FMI 2.0 contract for an input array and its count).
 unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
     if n == 0 {
         return Ok(&[]);
@@ -94,19 +117,33 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], F
     if ptr.is_null() {
         return Err(format!("{what} is NULL but its count is {n}").into());
     }
-    Ok(std::slice::from_raw_parts(ptr, n))
+    // SAFETY: `ptr` is non-NULL and `n > 0` (both checked above); the caller guarantees `n`
+    // initialized, aligned `T` behind it, unwritten for `'a` (this function's contract).
+    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
 }
 
+/// The caller's output array `ptr[0..n]`, as `MaybeUninit<T>`: the standard does not ask the
+/// caller to initialize it, so it is only written, never read. NULL with `n > 0` is refused.
+///
 /// # Safety
-/// `ptr` must be NULL or point to `n` writable `T`.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
+/// `ptr` must be NULL or point to `n` aligned, writable `T` that nothing else reads or writes
+/// while `'a` lasts (the FMI 2.0 contract for an output array and its count; it overlaps no
+/// other argument).
+unsafe fn slice_mut<'a, T>(
+    ptr: *mut T,
+    n: usize,
+    what: &str,
+) -> Result<&'a mut [MaybeUninit<T>], Failure> {
     if n == 0 {
         return Ok(&mut []);
     }
     if ptr.is_null() {
         return Err(format!("{what} is NULL but its count is {n}").into());
     }
-    Ok(std::slice::from_raw_parts_mut(ptr, n))
+    // SAFETY: `ptr` is non-NULL and `n > 0` (both checked above); the caller guarantees room for
+    // `n` aligned `T` behind it, used by nothing else for `'a` (this function's contract).
+    // `MaybeUninit<T>` has `T`'s layout and needs no initialized contents.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr.cast::<MaybeUninit<T>>(), n) })
 }
 
 /// A conversion buffer for `n` values, refused rather than aborting when memory runs out (the
@@ -121,14 +158,25 @@ fn buffer<T>(n: usize, function: &str) -> Result<Vec<T>, Failure> {
     Ok(v)
 }
 
+/// An owned copy of the caller's C string (invalid UTF-8 replaced), or `None` for NULL.
+///
 /// # Safety
-/// `s` must be NULL or a NUL-terminated string.
+/// `s` must be NULL or point to a NUL-terminated string that nothing writes during the call.
 unsafe fn string(s: fmi2String) -> Option<String> {
-    (!s.is_null()).then(|| CStr::from_ptr(s).to_string_lossy().into_owned())
+    if s.is_null() {
+        return None;
+    }
+    // SAFETY: `s` is non-NULL (checked above) and, by this function's contract, a NUL-terminated
+    // string left unchanged while it is copied here; the borrow ends within this function.
+    let borrowed = unsafe { CStr::from_ptr(s) };
+    Some(borrowed.to_string_lossy().into_owned())
 }
 
 /// # Safety
-/// `functions` must be NULL or point to a valid `fmi2CallbackFunctions`; strings NULL or valid.
+/// The FMI 2.0 contract of fmi2Instantiate: `functions` NULL or pointing to an
+/// `fmi2CallbackFunctions`, whose `logger` (when set) stays callable with its
+/// `componentEnvironment` and well-formed arguments until the instance is freed; `instance_name`
+/// and `guid` NULL or NUL-terminated strings.
 pub unsafe fn instantiate<M: FmuModel>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
@@ -137,14 +185,17 @@ pub unsafe fn instantiate<M: FmuModel>(
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let Some(callbacks) = functions.as_ref() else {
+        // SAFETY: `functions` is NULL (then `None`) or points to an `fmi2CallbackFunctions`
+        // (this function's contract); its fields are copied, the reference is not kept.
+        let Some(callbacks) = (unsafe { functions.as_ref() }) else {
             eprintln!(
                 "{}: fmi2Instantiate: functions is NULL",
                 M::MODEL_IDENTIFIER
             );
             return std::ptr::null_mut();
         };
-        let name = string(instance_name).unwrap_or_default();
+        // SAFETY: `instance_name` is NULL or a NUL-terminated string (this function's contract).
+        let name = unsafe { string(instance_name) }.unwrap_or_default();
         if callbacks.logger.is_none() {
             eprintln!(
                 "{}: fmi2Instantiate({name}): the logger callback is NULL",
@@ -171,7 +222,8 @@ pub unsafe fn instantiate<M: FmuModel>(
                 M::MODEL_IDENTIFIER
             ));
         }
-        match string(guid) {
+        // SAFETY: `guid` is NULL or a NUL-terminated string (this function's contract).
+        match unsafe { string(guid) } {
             Some(g) if g == M::GUID => {}
             other => {
                 return refuse(format!(
@@ -222,7 +274,8 @@ pub fn free_instance<M: FmuModel>(c: fmi2Component) {
 }
 
 /// # Safety
-/// Pointers NULL or valid for their counts.
+/// The FMI 2.0 contract of fmi2SetDebugLogging: `categories` NULL or pointing to `n` strings,
+/// each NULL or NUL-terminated.
 pub unsafe fn set_debug_logging<M: FmuModel>(
     c: fmi2Component,
     logging_on: fmi2Boolean,
@@ -230,10 +283,14 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     with_instance::<M>(c, "fmi2SetDebugLogging", |inst| {
-        let raw = slice(categories, n, "fmi2SetDebugLogging: categories")?;
+        // SAFETY: `categories` is NULL or points to `n` strings (this function's contract).
+        let raw = unsafe { slice(categories, n, "fmi2SetDebugLogging: categories") }?;
         let names = raw
             .iter()
-            .map(|&p| string(p).ok_or_else(|| "fmi2SetDebugLogging: a category is NULL".into()))
+            .map(|&p| {
+                // SAFETY: each of the `n` categories is NULL or NUL-terminated (the contract).
+                unsafe { string(p) }.ok_or_else(|| "fmi2SetDebugLogging: a category is NULL".into())
+            })
             .collect::<Result<Vec<_>, Failure>>()?;
         let refs: Vec<&str> = names.iter().map(String::as_str).collect();
         inst.set_debug_logging(logging_on != 0, &refs)?;
@@ -247,7 +304,8 @@ pub type Getter<M, T> = fn(&Instance<M>, &[u32], &mut [T]) -> Result<(), Failure
 pub type Setter<M, T> = fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Failure>;
 
 /// # Safety
-/// Pointers NULL or valid for their counts.
+/// The FMI 2.0 contract of fmi2GetXXX: `vr` NULL or pointing to `n` value references, `value`
+/// NULL or pointing to room for `n` values (not overlapping `vr`).
 pub unsafe fn get_values<M: FmuModel, T: Copy + Default, C: Copy>(
     c: fmi2Component,
     function: &'static str,
@@ -258,20 +316,23 @@ pub unsafe fn get_values<M: FmuModel, T: Copy + Default, C: Copy>(
     convert: fn(T) -> C,
 ) -> fmi2Status {
     with_instance::<M>(c, function, |inst| {
-        let vrs = slice(vr, n, &format!("{function}: vr"))?;
-        let out = slice_mut(value, n, &format!("{function}: value"))?;
+        // SAFETY: `vr` is NULL or points to `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, &format!("{function}: vr")) }?;
+        // SAFETY: `value` is NULL or points to room for `n` values, apart from `vr` (the same).
+        let out = unsafe { slice_mut(value, n, &format!("{function}: value")) }?;
         let mut buffer = buffer(n, function)?;
         buffer.resize(n, T::default());
         get(inst, vrs, &mut buffer)?;
         for (o, b) in out.iter_mut().zip(buffer) {
-            *o = convert(b);
+            o.write(convert(b));
         }
         Ok(Status::Ok)
     })
 }
 
 /// # Safety
-/// Pointers NULL or valid for their counts.
+/// The FMI 2.0 contract of fmi2SetXXX: `vr` and `value` NULL or pointing to `n` value references
+/// and `n` values.
 pub unsafe fn set_values<M: FmuModel, T: Copy, C: Copy>(
     c: fmi2Component,
     function: &'static str,
@@ -282,8 +343,10 @@ pub unsafe fn set_values<M: FmuModel, T: Copy, C: Copy>(
     convert: fn(C) -> T,
 ) -> fmi2Status {
     with_instance::<M>(c, function, |inst| {
-        let vrs = slice(vr, n, &format!("{function}: vr"))?;
-        let values = slice(value, n, &format!("{function}: value"))?;
+        // SAFETY: `vr` is NULL or points to `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, &format!("{function}: vr")) }?;
+        // SAFETY: `value` is NULL or points to `n` values (the same).
+        let values = unsafe { slice(value, n, &format!("{function}: value")) }?;
         let mut converted = buffer(n, function)?;
         converted.extend(values.iter().map(|&v| convert(v)));
         set(inst, vrs, &converted)?;
@@ -294,7 +357,8 @@ pub unsafe fn set_values<M: FmuModel, T: Copy, C: Copy>(
 /// The fast path for fmi2GetReal/fmi2SetReal: no conversion buffer.
 ///
 /// # Safety
-/// Pointers NULL or valid for their counts.
+/// The FMI 2.0 contract of fmi2GetReal: `vr` NULL or pointing to `n` value references, `value`
+/// NULL or pointing to room for `n` Reals (not overlapping `vr`).
 pub unsafe fn get_real<M: FmuModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -302,15 +366,18 @@ pub unsafe fn get_real<M: FmuModel>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     with_instance::<M>(c, "fmi2GetReal", |inst| {
-        let vrs = slice(vr, n, "fmi2GetReal: vr")?;
-        let out = slice_mut(value, n, "fmi2GetReal: value")?;
+        // SAFETY: `vr` is NULL or points to `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, "fmi2GetReal: vr") }?;
+        // SAFETY: `value` is NULL or points to room for `n` Reals, apart from `vr` (the same).
+        let out = unsafe { slice_mut(value, n, "fmi2GetReal: value") }?;
         inst.get_reals(vrs, out)?;
         Ok(Status::Ok)
     })
 }
 
 /// # Safety
-/// Pointers NULL or valid for their counts.
+/// The FMI 2.0 contract of fmi2SetReal: `vr` and `value` NULL or pointing to `n` value
+/// references and `n` Reals.
 pub unsafe fn set_real<M: FmuModel>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -318,17 +385,21 @@ pub unsafe fn set_real<M: FmuModel>(
     value: *const fmi2Real,
 ) -> fmi2Status {
     with_instance::<M>(c, "fmi2SetReal", |inst| {
-        let vrs = slice(vr, n, "fmi2SetReal: vr")?;
-        let values = slice(value, n, "fmi2SetReal: value")?;
+        // SAFETY: `vr` is NULL or points to `n` value references (this function's contract).
+        let vrs = unsafe { slice(vr, n, "fmi2SetReal: vr") }?;
+        // SAFETY: `value` is NULL or points to `n` Reals (the same).
+        let values = unsafe { slice(value, n, "fmi2SetReal: value") }?;
         inst.set_reals(vrs, values)?;
         Ok(Status::Ok)
     })
 }
 
-/// This model family has no String variables: any reference is unknown.
+/// This model family has no String variables: any reference is unknown (the values are never
+/// read or written).
 ///
 /// # Safety
-/// Pointers NULL or valid for their counts.
+/// The FMI 2.0 contract of fmi2GetString/fmi2SetString for `vr`: NULL or pointing to `n` value
+/// references.
 pub unsafe fn strings<M: FmuModel>(
     c: fmi2Component,
     function: &'static str,
@@ -338,7 +409,8 @@ pub unsafe fn strings<M: FmuModel>(
 ) -> fmi2Status {
     with_instance::<M>(c, function, |inst| {
         inst.require(call, function)?;
-        match slice(vr, n, &format!("{function}: vr"))?.first() {
+        // SAFETY: `vr` is NULL or points to `n` value references (this function's contract).
+        match unsafe { slice(vr, n, &format!("{function}: vr")) }?.first() {
             None => Ok(Status::Ok),
             Some(vr) => Err(format!(
                 "{function}: unknown value reference {vr} ({} has no String variables)",
@@ -356,10 +428,13 @@ fn state_token(state: fmi2FMUstate) -> u64 {
 }
 
 /// # Safety
-/// `state` NULL or a valid pointer to an `fmi2FMUstate`.
+/// The FMI 2.0 contract of fmi2GetFMUstate: `state` NULL or pointing to an `fmi2FMUstate` (NULL
+/// or a state of this instance's, to overwrite) that nothing else uses during the call.
 pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     with_instance::<M>(c, "fmi2GetFMUstate", |inst| {
-        let slot = state.as_mut().ok_or("fmi2GetFMUstate: FMUstate is NULL")?;
+        // SAFETY: `state` is NULL (then `None`) or points to an initialized `fmi2FMUstate` that
+        // is ours for the call (this function's contract).
+        let slot = unsafe { state.as_mut() }.ok_or("fmi2GetFMUstate: FMUstate is NULL")?;
         let snapshot = inst.snapshot("fmi2GetFMUstate")?;
         hand_out(inst, slot, snapshot, "fmi2GetFMUstate")
     })
@@ -391,14 +466,17 @@ pub fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2
 }
 
 /// # Safety
-/// `state` NULL or a valid pointer to an `fmi2FMUstate`.
+/// The FMI 2.0 contract of fmi2FreeFMUstate: `state` NULL or pointing to an `fmi2FMUstate` that
+/// nothing else uses during the call.
 pub unsafe fn free_fmu_state<M: FmuModel>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with_instance::<M>(c, "fmi2FreeFMUstate", |inst| {
         inst.require(super::state_machine::Call::FmuState, "fmi2FreeFMUstate")?;
-        let slot = state.as_mut().ok_or("fmi2FreeFMUstate: FMUstate is NULL")?;
+        // SAFETY: `state` is NULL (then `None`) or points to an initialized `fmi2FMUstate` that
+        // is ours for the call (this function's contract).
+        let slot = unsafe { state.as_mut() }.ok_or("fmi2FreeFMUstate: FMUstate is NULL")?;
         if slot.is_null() {
             return Ok(Status::Ok); // the standard: a NULL state is ignored
         }
@@ -409,7 +487,8 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
 }
 
 /// # Safety
-/// `size` NULL or writable.
+/// The FMI 2.0 contract of fmi2SerializedFMUstateSize: `size` NULL or pointing to room for a
+/// `size_t` (written, never read).
 pub unsafe fn serialized_size<M: FmuModel>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -420,20 +499,23 @@ pub unsafe fn serialized_size<M: FmuModel>(
             super::state_machine::Call::FmuState,
             "fmi2SerializedFMUstateSize",
         )?;
-        let size = size
-            .as_mut()
-            .ok_or("fmi2SerializedFMUstateSize: size is NULL")?;
+        if size.is_null() {
+            return Err("fmi2SerializedFMUstateSize: size is NULL".into());
+        }
         let bytes = inst
             .states
             .get(state_token(state), "fmi2SerializedFMUstateSize")?
             .encode()?;
-        *size = bytes.len();
+        // SAFETY: `size` is non-NULL (checked above) and points to room for a `size_t`, aligned
+        // (this function's contract); `write` reads nothing there.
+        unsafe { size.write(bytes.len()) };
         Ok(Status::Ok)
     })
 }
 
 /// # Safety
-/// `bytes` NULL or writable for `size`.
+/// The FMI 2.0 contract of fmi2SerializeFMUstate: `bytes` NULL or pointing to room for `size`
+/// bytes (written, never read).
 pub unsafe fn serialize<M: FmuModel>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -456,12 +538,18 @@ pub unsafe fn serialize<M: FmuModel>(
             )
             .into());
         }
-        let out = slice_mut(
-            bytes as *mut u8,
-            encoded.len(),
-            "fmi2SerializeFMUstate: serializedState",
-        )?;
-        out.copy_from_slice(&encoded);
+        // SAFETY: `bytes` is NULL or has room for `size` bytes (this function's contract), and
+        // `encoded.len() <= size` (checked above).
+        let out = unsafe {
+            slice_mut(
+                bytes as *mut u8,
+                encoded.len(),
+                "fmi2SerializeFMUstate: serializedState",
+            )
+        }?;
+        for (o, &b) in out.iter_mut().zip(&encoded) {
+            o.write(b);
+        }
         Ok(Status::Ok)
     })
 }
@@ -471,7 +559,9 @@ pub unsafe fn serialize<M: FmuModel>(
 /// and left as it was. NULL asks for a new state.
 ///
 /// # Safety
-/// `bytes` NULL or readable for `size`; `state` NULL or a valid pointer to an `fmi2FMUstate`.
+/// The FMI 2.0 contract of fmi2DeSerializeFMUstate: `bytes` NULL or pointing to `size` bytes;
+/// `state` NULL or pointing to an `fmi2FMUstate` (NULL or a state of this instance's) that
+/// nothing else uses during the call.
 pub unsafe fn deserialize<M: FmuModel>(
     c: fmi2Component,
     bytes: *const fmi2Byte,
@@ -479,17 +569,20 @@ pub unsafe fn deserialize<M: FmuModel>(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with_instance::<M>(c, "fmi2DeSerializeFMUstate", |inst| {
-        let slot = state
-            .as_mut()
-            .ok_or("fmi2DeSerializeFMUstate: FMUstate is NULL")?;
+        // SAFETY: `state` is NULL (then `None`) or points to an initialized `fmi2FMUstate` that
+        // is ours for the call (this function's contract).
+        let slot = unsafe { state.as_mut() }.ok_or("fmi2DeSerializeFMUstate: FMUstate is NULL")?;
         if size == 0 {
             return Err("fmi2DeSerializeFMUstate: size is 0".into());
         }
-        let raw = slice(
-            bytes as *const u8,
-            size,
-            "fmi2DeSerializeFMUstate: serializedState",
-        )?;
+        // SAFETY: `bytes` is NULL or points to `size` bytes (this function's contract).
+        let raw = unsafe {
+            slice(
+                bytes as *const u8,
+                size,
+                "fmi2DeSerializeFMUstate: serializedState",
+            )
+        }?;
         // An unknown target is named before the blob is decoded (and its own errors reported).
         if !slot.is_null() {
             inst.states
@@ -523,7 +616,8 @@ pub fn not_provided<M: FmuModel>(
 }
 
 /// # Safety
-/// `c` NULL or a live instance of `M`; `out` NULL or writable.
+/// The FMI 2.0 contract of fmi2GetXXXStatus: `out` NULL or pointing to room for a `T` (written,
+/// never read). `c` may be anything: it is a registry token, never dereferenced.
 pub unsafe fn status_query<M: FmuModel, T>(
     c: fmi2Component,
     function: &'static str,
@@ -533,10 +627,13 @@ pub unsafe fn status_query<M: FmuModel, T>(
     with_instance::<M>(c, function, |inst| {
         // The call order first: a kind it cannot answer is a discard only where it may be asked.
         inst.require(super::state_machine::Call::GetStatus, function)?;
-        let slot = out
-            .as_mut()
-            .ok_or_else(|| format!("{function}: value is NULL"))?;
-        *slot = query(inst)?;
+        if out.is_null() {
+            return Err(format!("{function}: value is NULL").into());
+        }
+        let value = query(inst)?;
+        // SAFETY: `out` is non-NULL (checked above) and points to room for an aligned `T` (this
+        // function's contract); `write` reads and drops nothing there.
+        unsafe { out.write(value) };
         Ok(Status::Ok)
     })
 }
@@ -546,7 +643,7 @@ pub unsafe fn status_query<M: FmuModel, T>(
 macro_rules! export_fmu {
     ($model:ty) => {
         mod fmi2_exports {
-            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            #![allow(non_snake_case)]
             use super::*;
             use $crate::fmi::abi;
             use $crate::fmi::state_machine::Call;
@@ -562,6 +659,9 @@ macro_rules! export_fmu {
             pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
                 abi::VERSION.as_ptr()
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2SetDebugLogging: `cats` NULL or pointing to `n` strings,
+            /// each NULL or NUL-terminated.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetDebugLogging(
                 c: fmi2Component,
@@ -569,8 +669,13 @@ macro_rules! export_fmu {
                 n: usize,
                 cats: *const fmi2String,
             ) -> fmi2Status {
-                abi::set_debug_logging::<M>(c, on, n, cats)
+                // SAFETY: this function's contract is `set_debug_logging`'s (the same FMI 2.0 one).
+                unsafe { abi::set_debug_logging::<M>(c, on, n, cats) }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2Instantiate: `functions` NULL or pointing to an
+            /// `fmi2CallbackFunctions` whose logger stays callable until the instance is freed;
+            /// `name` and `guid` NULL or NUL-terminated (`_resources` is not read).
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
                 name: fmi2String,
@@ -581,14 +686,15 @@ macro_rules! export_fmu {
                 _visible: fmi2Boolean,
                 logging_on: fmi2Boolean,
             ) -> fmi2Component {
-                abi::instantiate::<M>(name, kind, guid, functions, logging_on)
+                // SAFETY: this function's contract is `instantiate`'s (the same FMI 2.0 one).
+                unsafe { abi::instantiate::<M>(name, kind, guid, functions, logging_on) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+            pub extern "C" fn fmi2FreeInstance(c: fmi2Component) {
                 abi::free_instance::<M>(c)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(
+            pub extern "C" fn fmi2SetupExperiment(
                 c: fmi2Component,
                 tol_defined: fmi2Boolean,
                 tol: fmi2Real,
@@ -606,25 +712,28 @@ macro_rules! export_fmu {
                 })
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+            pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
                 abi::with_instance::<M>(c, "fmi2EnterInitializationMode", |i| {
                     i.enter_initialization_mode().map(|()| abi::OK)
                 })
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+            pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
                 abi::with_instance::<M>(c, "fmi2ExitInitializationMode", |i| {
                     i.exit_initialization_mode().map(|()| abi::OK)
                 })
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+            pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
                 abi::with_instance::<M>(c, "fmi2Terminate", |i| i.terminate().map(|()| abi::OK))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+            pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
                 abi::with_instance::<M>(c, "fmi2Reset", |i| i.reset().map(|()| abi::OK))
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetReal: `vr` NULL or pointing to `n` value references,
+            /// `v` NULL or room for `n` values.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(
                 c: fmi2Component,
@@ -632,8 +741,12 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *mut fmi2Real,
             ) -> fmi2Status {
-                abi::get_real::<M>(c, vr, n, v)
+                // SAFETY: this function's contract is `get_real`'s (the same FMI 2.0 one).
+                unsafe { abi::get_real::<M>(c, vr, n, v) }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetInteger: `vr` NULL or pointing to `n` value
+            /// references, `v` NULL or room for `n` values.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(
                 c: fmi2Component,
@@ -641,16 +754,22 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *mut fmi2Integer,
             ) -> fmi2Status {
-                abi::get_values::<M, i32, fmi2Integer>(
-                    c,
-                    "fmi2GetInteger",
-                    vr,
-                    n,
-                    v,
-                    Instance::<M>::get_integers,
-                    |x| x,
-                )
+                // SAFETY: this function's contract is `get_values`'s (the same FMI 2.0 one).
+                unsafe {
+                    abi::get_values::<M, i32, fmi2Integer>(
+                        c,
+                        "fmi2GetInteger",
+                        vr,
+                        n,
+                        v,
+                        Instance::<M>::get_integers,
+                        |x| x,
+                    )
+                }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetBoolean: `vr` NULL or pointing to `n` value
+            /// references, `v` NULL or room for `n` values.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(
                 c: fmi2Component,
@@ -658,16 +777,22 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *mut fmi2Boolean,
             ) -> fmi2Status {
-                abi::get_values::<M, bool, fmi2Boolean>(
-                    c,
-                    "fmi2GetBoolean",
-                    vr,
-                    n,
-                    v,
-                    Instance::<M>::get_booleans,
-                    |x| x as fmi2Boolean,
-                )
+                // SAFETY: this function's contract is `get_values`'s (the same FMI 2.0 one).
+                unsafe {
+                    abi::get_values::<M, bool, fmi2Boolean>(
+                        c,
+                        "fmi2GetBoolean",
+                        vr,
+                        n,
+                        v,
+                        Instance::<M>::get_booleans,
+                        |x| x as fmi2Boolean,
+                    )
+                }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetString: `vr` NULL or pointing to `n` value references
+            /// (`_v` is not used).
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(
                 c: fmi2Component,
@@ -675,8 +800,12 @@ macro_rules! export_fmu {
                 n: usize,
                 _v: *mut fmi2String,
             ) -> fmi2Status {
-                abi::strings::<M>(c, "fmi2GetString", Call::Get, vr, n)
+                // SAFETY: this function's contract is `strings`'s (the same FMI 2.0 one).
+                unsafe { abi::strings::<M>(c, "fmi2GetString", Call::Get, vr, n) }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2SetReal: `vr` and `v` NULL or pointing to `n` value
+            /// references and `n` values.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(
                 c: fmi2Component,
@@ -684,8 +813,12 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *const fmi2Real,
             ) -> fmi2Status {
-                abi::set_real::<M>(c, vr, n, v)
+                // SAFETY: this function's contract is `set_real`'s (the same FMI 2.0 one).
+                unsafe { abi::set_real::<M>(c, vr, n, v) }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2SetInteger: `vr` and `v` NULL or pointing to `n` value
+            /// references and `n` values.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(
                 c: fmi2Component,
@@ -693,16 +826,22 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *const fmi2Integer,
             ) -> fmi2Status {
-                abi::set_values::<M, i32, fmi2Integer>(
-                    c,
-                    "fmi2SetInteger",
-                    vr,
-                    n,
-                    v,
-                    Instance::<M>::set_integers,
-                    |x| x,
-                )
+                // SAFETY: this function's contract is `set_values`'s (the same FMI 2.0 one).
+                unsafe {
+                    abi::set_values::<M, i32, fmi2Integer>(
+                        c,
+                        "fmi2SetInteger",
+                        vr,
+                        n,
+                        v,
+                        Instance::<M>::set_integers,
+                        |x| x,
+                    )
+                }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2SetBoolean: `vr` and `v` NULL or pointing to `n` value
+            /// references and `n` values.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(
                 c: fmi2Component,
@@ -710,16 +849,22 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *const fmi2Boolean,
             ) -> fmi2Status {
-                abi::set_values::<M, bool, fmi2Boolean>(
-                    c,
-                    "fmi2SetBoolean",
-                    vr,
-                    n,
-                    v,
-                    Instance::<M>::set_booleans,
-                    |x| x != 0,
-                )
+                // SAFETY: this function's contract is `set_values`'s (the same FMI 2.0 one).
+                unsafe {
+                    abi::set_values::<M, bool, fmi2Boolean>(
+                        c,
+                        "fmi2SetBoolean",
+                        vr,
+                        n,
+                        v,
+                        Instance::<M>::set_booleans,
+                        |x| x != 0,
+                    )
+                }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2SetString: `vr` NULL or pointing to `n` value references
+            /// (`_v` is not used).
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(
                 c: fmi2Component,
@@ -727,37 +872,49 @@ macro_rules! export_fmu {
                 n: usize,
                 _v: *const fmi2String,
             ) -> fmi2Status {
-                abi::strings::<M>(c, "fmi2SetString", Call::Set, vr, n)
+                // SAFETY: this function's contract is `strings`'s (the same FMI 2.0 one).
+                unsafe { abi::strings::<M>(c, "fmi2SetString", Call::Set, vr, n) }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetFMUstate: `s` NULL or pointing to an `fmi2FMUstate`
+            /// (NULL or one of this instance's).
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(
                 c: fmi2Component,
                 s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                abi::get_fmu_state::<M>(c, s)
+                // SAFETY: this function's contract is `get_fmu_state`'s (the same FMI 2.0 one).
+                unsafe { abi::get_fmu_state::<M>(c, s) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(
-                c: fmi2Component,
-                s: fmi2FMUstate,
-            ) -> fmi2Status {
+            pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
                 abi::set_fmu_state::<M>(c, s)
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2FreeFMUstate: `s` NULL or pointing to an `fmi2FMUstate`.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(
                 c: fmi2Component,
                 s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                abi::free_fmu_state::<M>(c, s)
+                // SAFETY: this function's contract is `free_fmu_state`'s (the same FMI 2.0 one).
+                unsafe { abi::free_fmu_state::<M>(c, s) }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2SerializedFMUstateSize: `size` NULL or pointing to room
+            /// for a `size_t`.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
                 c: fmi2Component,
                 s: fmi2FMUstate,
                 size: *mut usize,
             ) -> fmi2Status {
-                abi::serialized_size::<M>(c, s, size)
+                // SAFETY: this function's contract is `serialized_size`'s (the same FMI 2.0 one).
+                unsafe { abi::serialized_size::<M>(c, s, size) }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2SerializeFMUstate: `bytes` NULL or pointing to room for
+            /// `size` bytes.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
                 c: fmi2Component,
@@ -765,8 +922,12 @@ macro_rules! export_fmu {
                 bytes: *mut fmi2Byte,
                 size: usize,
             ) -> fmi2Status {
-                abi::serialize::<M>(c, s, bytes, size)
+                // SAFETY: this function's contract is `serialize`'s (the same FMI 2.0 one).
+                unsafe { abi::serialize::<M>(c, s, bytes, size) }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2DeSerializeFMUstate: `bytes` NULL or pointing to `size`
+            /// bytes; `s` NULL or pointing to an `fmi2FMUstate` (NULL or one of this instance's).
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
                 c: fmi2Component,
@@ -774,10 +935,11 @@ macro_rules! export_fmu {
                 size: usize,
                 s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                abi::deserialize::<M>(c, bytes, size, s)
+                // SAFETY: this function's contract is `deserialize`'s (the same FMI 2.0 one).
+                unsafe { abi::deserialize::<M>(c, bytes, size, s) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+            pub extern "C" fn fmi2GetDirectionalDerivative(
                 c: fmi2Component,
                 _u: *const fmi2ValueReference,
                 _nu: usize,
@@ -795,7 +957,7 @@ macro_rules! export_fmu {
                 )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+            pub extern "C" fn fmi2SetRealInputDerivatives(
                 c: fmi2Component,
                 _vr: *const fmi2ValueReference,
                 _n: usize,
@@ -811,7 +973,7 @@ macro_rules! export_fmu {
                 )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+            pub extern "C" fn fmi2GetRealOutputDerivatives(
                 c: fmi2Component,
                 _vr: *const fmi2ValueReference,
                 _n: usize,
@@ -827,7 +989,7 @@ macro_rules! export_fmu {
                 )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(
+            pub extern "C" fn fmi2DoStep(
                 c: fmi2Component,
                 t: fmi2Real,
                 h: fmi2Real,
@@ -836,7 +998,7 @@ macro_rules! export_fmu {
                 abi::with_instance::<M>(c, "fmi2DoStep", |i| i.do_step(t, h))
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+            pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
                 abi::not_provided::<M>(
                     c,
                     "fmi2CancelStep",
@@ -846,7 +1008,7 @@ macro_rules! export_fmu {
                 )
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(
+            pub extern "C" fn fmi2GetStatus(
                 c: fmi2Component,
                 _k: fmi2StatusKind,
                 _v: *mut fmi2Status,
@@ -859,24 +1021,30 @@ macro_rules! export_fmu {
                     "no asynchronous step is ever pending",
                 )
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetRealStatus: `v` NULL or pointing to room for an
+            /// `fmi2Real`.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(
                 c: fmi2Component,
                 k: fmi2StatusKind,
                 v: *mut fmi2Real,
             ) -> fmi2Status {
-                abi::status_query::<M, fmi2Real>(c, "fmi2GetRealStatus", v, |i| {
-                    if k == fmi2StatusKind_fmi2LastSuccessfulTime {
-                        i.last_successful_time()
-                    } else {
-                        Err($crate::fmi::Failure::discard(format!(
-                            "fmi2GetRealStatus: status kind {k} has no Real value"
-                        )))
-                    }
-                })
+                // SAFETY: this function's contract is `status_query`'s (the same FMI 2.0 one).
+                unsafe {
+                    abi::status_query::<M, fmi2Real>(c, "fmi2GetRealStatus", v, |i| {
+                        if k == fmi2StatusKind_fmi2LastSuccessfulTime {
+                            i.last_successful_time()
+                        } else {
+                            Err($crate::fmi::Failure::discard(format!(
+                                "fmi2GetRealStatus: status kind {k} has no Real value"
+                            )))
+                        }
+                    })
+                }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+            pub extern "C" fn fmi2GetIntegerStatus(
                 c: fmi2Component,
                 _k: fmi2StatusKind,
                 _v: *mut fmi2Integer,
@@ -889,24 +1057,30 @@ macro_rules! export_fmu {
                     "FMI 2.0 defines no Integer status",
                 )
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetBooleanStatus: `v` NULL or pointing to room for an
+            /// `fmi2Boolean`.
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
                 c: fmi2Component,
                 k: fmi2StatusKind,
                 v: *mut fmi2Boolean,
             ) -> fmi2Status {
-                abi::status_query::<M, fmi2Boolean>(c, "fmi2GetBooleanStatus", v, |i| {
-                    if k == fmi2StatusKind_fmi2Terminated {
-                        i.terminated_status().map(fmi2Boolean::from)
-                    } else {
-                        Err($crate::fmi::Failure::discard(format!(
-                            "fmi2GetBooleanStatus: status kind {k} has no Boolean value"
-                        )))
-                    }
-                })
+                // SAFETY: this function's contract is `status_query`'s (the same FMI 2.0 one).
+                unsafe {
+                    abi::status_query::<M, fmi2Boolean>(c, "fmi2GetBooleanStatus", v, |i| {
+                        if k == fmi2StatusKind_fmi2Terminated {
+                            i.terminated_status().map(fmi2Boolean::from)
+                        } else {
+                            Err($crate::fmi::Failure::discard(format!(
+                                "fmi2GetBooleanStatus: status kind {k} has no Boolean value"
+                            )))
+                        }
+                    })
+                }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
+            pub extern "C" fn fmi2GetStringStatus(
                 c: fmi2Component,
                 _k: fmi2StatusKind,
                 _v: *mut fmi2String,
@@ -925,3 +1099,13 @@ macro_rules! export_fmu {
 
 /// `Ok(Status::Ok)` for the macro's one-liners.
 pub const OK: Status = Status::Ok;
+
+/// [`export_fmu!`](crate::export_fmu) expanded in this crate's own unit tests, so that its
+/// `unsafe` blocks are checked by the lints of `src/lib.rs`: rustc and clippy do not lint an
+/// external macro's code, so in an FMU crate they would not be.
+#[cfg(test)]
+mod export_fmu_linted {
+    use crate::fmus::pass_through::PassThroughPlant;
+
+    crate::export_fmu!(PassThroughPlant);
+}

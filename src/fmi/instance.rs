@@ -8,6 +8,7 @@ use super::model::FmuModel;
 use super::state_machine::{allowed, Call, FmiState};
 use super::variables::{Causality, ValueType, Variable};
 use std::cell::OnceCell;
+use std::mem::MaybeUninit;
 
 /// How a successful call ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -17,6 +18,27 @@ pub enum Status {
 }
 
 pub use super::error::{Failure, Kind};
+
+/// Where a getter puts one value: a `T` it overwrites, or a `MaybeUninit<T>` it initializes (an
+/// output array of the C caller, whose elements the standard does not ask to be initialized, so
+/// the ABI never views them as `T` before they are written).
+pub trait OutSlot<T> {
+    fn put(&mut self, value: T);
+}
+
+impl<T> OutSlot<T> for T {
+    #[inline]
+    fn put(&mut self, value: T) {
+        *self = value;
+    }
+}
+
+impl<T> OutSlot<T> for MaybeUninit<T> {
+    #[inline]
+    fn put(&mut self, value: T) {
+        self.write(value);
+    }
+}
 
 /// A communication point may differ from the instance's time by this many units in the last
 /// place of that time (a master that sums its steps and one that multiplies them agree to a few
@@ -251,12 +273,12 @@ impl<M: FmuModel> Instance<M> {
 
     /// Refuses the call at the first unknown reference (the outputs are then undefined, as the
     /// standard has it for fmi2Error).
-    fn get_values<T>(
+    fn get_values<T, S: OutSlot<T>>(
         &self,
         value_type: ValueType,
         function: &str,
         vrs: &[u32],
-        out: &mut [T],
+        out: &mut [S],
         get: impl Fn(&M, u32) -> Option<T>,
     ) -> Result<(), Failure> {
         self.require(Call::Get, function)?;
@@ -278,12 +300,14 @@ impl<M: FmuModel> Instance<M> {
             &self.model
         };
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = get(model, vr).ok_or_else(|| unknown_reference::<M>(function, value_type, vr))?;
+            o.put(get(model, vr).ok_or_else(|| unknown_reference::<M>(function, value_type, vr))?);
         }
         Ok(())
     }
 
-    pub fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), Failure> {
+    /// Into `f64`s, or into the C caller's output array seen as `MaybeUninit<f64>` (the ABI's
+    /// fmi2GetReal: the standard does not ask the caller to initialize it).
+    pub fn get_reals<S: OutSlot<f64>>(&self, vrs: &[u32], out: &mut [S]) -> Result<(), Failure> {
         self.get_values(ValueType::Real, "fmi2GetReal", vrs, out, real_of)
     }
 

@@ -1,6 +1,9 @@
 //! Logging through the host's `fmi2CallbackLogger`, honouring `fmi2SetDebugLogging` per category.
 //! Errors and discards are always reported. Messages are passed as a printf format with every `%` doubled, so a
 //! `%` in a message is never read as a directive, and interior NULs are replaced.
+//!
+//! Besides [`abi`](super::abi), the one file with `unsafe` (README, "Where `unsafe` lives"): the
+//! call of the host's C callback in `Logger::emit`, and `unsafe impl Send for Logger`.
 
 use fmi_sys::fmi2::{
     fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
@@ -90,8 +93,10 @@ pub struct Logger {
     warned: Cell<bool>,
 }
 
-// SAFETY: the environment pointer is only passed back to the host's own callback, which the
-// standard requires to be callable for this instance from the thread that calls the instance.
+// SAFETY: the one field that is not `Send` is the raw `environment` pointer. It is never
+// dereferenced here, only handed back to the host's own callback, which the standard requires to
+// accept it for this instance from whichever thread calls the instance; `Logger` is not `Sync`
+// (`warned` is a `Cell`), so it is used from one thread at a time.
 unsafe impl Send for Logger {}
 
 impl Logger {
@@ -193,8 +198,11 @@ impl Logger {
         let format = to_c_string(&text.replace('%', "%%").replace('#', "##"));
         let category = to_c_string(category.name());
         CALLBACK_DEPTH.with(|d| d.set(depth + 1));
-        // SAFETY: all strings are valid NUL-terminated C strings that outlive the call; the
-        // format has no unescaped directive, so the callee reads no variadic argument.
+        // SAFETY: `callback` is the host's `fmi2CallbackLogger` from fmi2Instantiate, which the
+        // FMI 2.0 contract keeps callable with its `environment` until the instance is freed (a
+        // `Logger` lives no longer). The three strings are `CString`s, NUL-terminated, alive
+        // until after the call; the format has every `%` doubled, so it holds no directive and
+        // the callee reads no variadic argument (none is passed).
         unsafe {
             callback(
                 self.environment,
