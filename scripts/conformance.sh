@@ -13,6 +13,6 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 bash scripts/setup.sh --test  # valgrind among what it installs
 PY=.venv/bin/python
-export PYTHONPATH="$PWD/tests:$PWD/python${PYTHONPATH:+:$PYTHONPATH}"
-"$PY" -m hydro_pismc.package --out dist
+export PYTHONPATH="$PWD/tests${PYTHONPATH:+:$PYTHONPATH}"  # the conformance package
+.venv/bin/hydro-pismc package --out dist
 "$PY" -m conformance.report "$@" --out out/conformance.md

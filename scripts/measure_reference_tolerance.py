@@ -1,5 +1,5 @@
 """Measures what the reference-CSV tolerance (tests/python/test_simulate.py, RTOL) must allow and
-must catch, on the plant's open-loop reference run (hydro_pismc.reference.OPEN_LOOP):
+must catch, on the plant's open-loop reference run (hydro_pismc.apps.reference.OPEN_LOOP):
 
 - rounding-level changes: a debug vs a release build of the same source, and a relative 1e-15
   perturbation of the input amplitudes;
@@ -8,13 +8,12 @@ must catch, on the plant's open-loop reference run (hydro_pismc.reference.OPEN_L
 
 Each figure is max |a - b| over the run divided by the signal's largest magnitude, worst signal.
 
-    PYTHONPATH=python .venv/bin/python scripts/measure_reference_tolerance.py
+    .venv/bin/python scripts/measure_reference_tolerance.py
 (packages a debug and a release FMU into a temporary directory first)
 """
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 import tempfile
@@ -22,10 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
+from hydro_pismc.apps import reference as r
 
-from hydro_pismc import reference as r  # noqa: E402
+REPO = Path(__file__).resolve().parents[1]
 
 
 def deviation(a, b):
@@ -40,9 +38,9 @@ def main() -> None:
         for profile in ("release", "debug"):
             out = Path(tmp) / profile
             subprocess.run(
-                [sys.executable, "-m", "hydro_pismc.package", "--profile", profile, "--out", str(out),
+                [sys.executable, "-m", "hydro_pismc.apps.package", "--profile", profile, "--out", str(out),
                  "--only", "HydraulicManipulator"],
-                cwd=REPO, check=True, env={**os.environ, "PYTHONPATH": str(REPO / "python")},
+                cwd=REPO, check=True,
             )
             fmus[profile] = out / "HydraulicManipulator.fmu"
         rel = fmus["release"]

@@ -40,7 +40,7 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 
 targets=(x86_64-pc-windows-gnu)
-# rust-src: the packager builds the FMUs' standard library from source (hydro_pismc.package).
+# rust-src: the packager builds the FMUs' standard library from source (hydro-pismc package).
 components=(rust-src)
 [ "$test_too" -eq 1 ] && components+=(rustfmt clippy)
 if command -v rustup >/dev/null 2>&1; then

@@ -5,13 +5,12 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 bash scripts/setup.sh
-PY=.venv/bin/python
-export PYTHONPATH="$PWD/python${PYTHONPATH:+:$PYTHONPATH}"
+HP=.venv/bin/hydro-pismc  # installed by setup.sh (pip install -e .)
 
-"$PY" -m hydro_pismc.package --out dist
+"$HP" package --out dist
 mkdir -p out
-"$PY" -m hydro_pismc.reference --fmu dist/HydraulicManipulator.fmu \
+"$HP" reference --fmu dist/HydraulicManipulator.fmu \
     --png out/plant_open_loop.png --csv out/plant_open_loop.csv
-"$PY" -m hydro_pismc.study --plant dist/HydraulicManipulator.fmu \
+"$HP" study --plant dist/HydraulicManipulator.fmu \
     --controller dist/PismcController.fmu --out out
 echo "[run] FMUs in dist/, results in out/ (figures, summary.md, summary.csv, runs/)"

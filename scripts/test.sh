@@ -6,7 +6,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 bash scripts/setup.sh --test  # idempotent: a no-op when everything is in place
 PY=.venv/bin/python
-export PYTHONPATH="$PWD/python${PYTHONPATH:+:$PYTHONPATH}"
+HP=.venv/bin/hydro-pismc  # installed by setup.sh (pip install -e .)
 
 echo "[test] cargo fmt --check"
 cargo fmt --all --check
@@ -14,11 +14,11 @@ echo "[test] cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
 # Package before cargo test: tests/importer_fmi_crate.rs loads dist/*.fmu (and fails without).
 echo "[test] package the FMUs"
-"$PY" -m hydro_pismc.package --out dist
+"$HP" package --out dist
 echo "[test] cargo test"
 cargo test --workspace
 echo "[test] the SSP archive of the closed loop"
-"$PY" -m hydro_pismc.ssp --out dist/HydraulicPismc.ssp
+"$HP" ssp --out dist/HydraulicPismc.ssp
 echo "[test] pytest tests/python"
 rc=0
 "$PY" -m pytest tests/python "$@" || rc=$?

@@ -52,4 +52,4 @@ def run_module(module: str, *args, timeout: float = 600, python: str | None = No
 def require_fmus() -> None:
     missing = [str(p) for p in FMUS if not p.is_file()]
     if missing:
-        raise FileNotFoundError(f"{missing} missing: run `python -m hydro_pismc.package` (or bash scripts/test.sh) first")
+        raise FileNotFoundError(f"{missing} missing: run `.venv/bin/hydro-pismc package` (or bash scripts/test.sh) first")

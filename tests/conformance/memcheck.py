@@ -1,5 +1,5 @@
 """valgrind memcheck of both FMUs: instantiate/free cycles (memcheck_driver.py) and a closed-loop
-run (python -m hydro_pismc.cosim), each under valgrind on the real Python binary (the venv's
+run (hydro-pismc cosim), each under valgrind on the real Python binary (the venv's
 python resolved to its ELF file; the venv's site-packages on PYTHONPATH).
 
 Attribution: valgrind writes XML (--xml-file) besides its text log. An error counts as ours when
@@ -146,7 +146,7 @@ def run(cycles: int, cosim_seconds: float, workdir: Path | None = None, timeout:
             "cosim",
             [
                 "-m",
-                "hydro_pismc.cosim",
+                "hydro_pismc.apps.cosim",
                 "--plant",
                 str(FMUS[0]),
                 "--controller",

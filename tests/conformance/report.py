@@ -211,7 +211,7 @@ def memcheck_check(work: Path, long: bool) -> Check:
     c.cases = len(results)
     for r in results:
         c.ok &= r["ok"]
-        what = f"{r['cycles']:,} instantiate/free cycles of both FMUs" if r["label"] == "cycles" else f"closed loop, {r['cosim_seconds']:g} s at h = 1e-4 (python -m hydro_pismc.cosim)"
+        what = f"{r['cycles']:,} instantiate/free cycles of both FMUs" if r["label"] == "cycles" else f"closed loop, {r['cosim_seconds']:g} s at h = 1e-4 (hydro-pismc cosim)"
         c.figures.append(
             f"{what}: {r['seconds']:.0f} s under valgrind, exit {r['exit_code']}; ours: {r['ours_definitely_lost_bytes']} bytes definitely lost, "
             f"{r['ours_error_count']} errors; whole process: " + "; ".join(r["summary_lines"])

@@ -1,8 +1,8 @@
 """Shared fixtures for the FMU tests.
 
 The tests exercise the packaged FMU, dist/HydraulicManipulator.fmu (``bash scripts/test.sh``
-builds it first; override with HYDRO_PISMC_PLANT_FMU=path). Import ``hydro_pismc`` from
-python/ without installing it.
+builds it first; override with HYDRO_PISMC_PLANT_FMU=path). ``hydro_pismc`` is the package
+installed into .venv by ``bash scripts/setup.sh`` (``pip install -e .``: this checkout's python/).
 """
 
 from __future__ import annotations
@@ -10,15 +10,18 @@ from __future__ import annotations
 import math
 import os
 import struct
-import sys
 from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "python"))
+import hydro_pismc
+from hydro_pismc.fmu import Fmu, extract
 
-from hydro_pismc.fmu import Fmu, extract  # noqa: E402
+REPO = Path(__file__).resolve().parents[2]
+# An editable install points at one checkout: a venv made for another would test that one's code.
+if Path(hydro_pismc.__file__).resolve().parent != REPO / "python" / "hydro_pismc":
+    raise ImportError(f"hydro_pismc is imported from {Path(hydro_pismc.__file__).parent}, not this checkout's "
+                      f"{REPO / 'python'}: run bash scripts/setup.sh (pip install -e .) with this checkout's .venv")
 
 PLANT_FMU = Path(os.environ.get("HYDRO_PISMC_PLANT_FMU", REPO / "dist" / "HydraulicManipulator.fmu"))
 
@@ -54,7 +57,7 @@ def run_steps(plant: Fmu, k0: int, n: int, h: float = 1e-4) -> list[list[float]]
 @pytest.fixture(scope="session")
 def plant_fmu() -> Path:
     if not PLANT_FMU.is_file():
-        pytest.fail(f"{PLANT_FMU} does not exist: run `python -m hydro_pismc.package` (or bash scripts/test.sh) first")
+        pytest.fail(f"{PLANT_FMU} does not exist: run `.venv/bin/hydro-pismc package` (or bash scripts/test.sh) first")
     return PLANT_FMU
 
 

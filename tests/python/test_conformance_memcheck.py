@@ -1,6 +1,6 @@
 """Conformance: valgrind memcheck of both FMUs (tests/conformance/memcheck.py). 10^4
 instantiate/free cycles of both FMUs with work in between, and a closed-loop run of
-python -m hydro_pismc.cosim (1 s here, h = 1e-4; the long run does the full 4 s), both on the real
+hydro-pismc cosim (1 s here, h = 1e-4; the long run does the full 4 s), both on the real
 Python binary: zero bytes definitely lost and zero memcheck errors attributable to our .so."""
 
 from __future__ import annotations

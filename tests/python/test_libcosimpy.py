@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from hydro_pismc.cosim import Scenario, metrics, run  # noqa: E402
-from hydro_pismc.masters import libcosim_run  # noqa: E402
+from hydro_pismc.apps.masters import libcosim_run  # noqa: E402
 from test_closed_loop import fmus  # noqa: E402,F401  (fixture)
 
 H_NS = 100_000  # 1e-4 s
@@ -25,7 +25,7 @@ STEPS = 40_000  # 4 s
 
 
 def libcosim_closed_loop(plant_fmu, controller_fmu, payload: float) -> tuple[np.ndarray, np.ndarray]:
-    """Max and final |e| per joint (deg) of a libcosim run (hydro_pismc.masters.libcosim_run)."""
+    """Max and final |e| per joint (deg) of a libcosim run (hydro_pismc.apps.masters.libcosim_run)."""
     r = libcosim_run(plant_fmu, controller_fmu, payload=payload, h_ns=H_NS, steps=STEPS)
     assert r["end_time_ns"] == STEPS * H_NS
     return np.array(r["max_error_deg"]), np.array(r["final_error_deg"])

@@ -23,7 +23,7 @@ from xml.sax.saxutils import quoteattr
 import pytest
 from conftest import REPO
 
-from hydro_pismc import icon, package
+from hydro_pismc.apps import icon, package
 
 DIST = REPO / "dist"
 MODELS = ["HydraulicManipulator", "PismcController", "PassThroughPlant", "PassThroughController"]
@@ -33,7 +33,7 @@ STAMP = re.compile(rb'(\s+)generationTool="[^"]*"\1generationDateAndTime="[^"]*"
 def _fmu(model: str) -> Path:
     fmu = DIST / f"{model}.fmu"
     if not fmu.is_file():
-        pytest.fail(f"{fmu} missing: bash scripts/test.sh (or python -m hydro_pismc.package) packages first")
+        pytest.fail(f"{fmu} missing: bash scripts/test.sh (or .venv/bin/hydro-pismc package) packages first")
     return fmu
 
 
@@ -156,7 +156,7 @@ def test_fmpy_reads_generation_date_copyright_license_and_tool(model):
     rustc = subprocess.run(["rustc", "--version"], capture_output=True, text=True, check=True, cwd=REPO).stdout.strip()
     version = _cargo(REPO / "Cargo.toml")["version"]
     assert md.generationTool == (
-        f"hydro-pismc {version} packager (hydro_pismc.package): hand-written modelDescription.xml, binaries by {rustc}"
+        f"hydro-pismc {version} packager (hydro_pismc.apps.package): hand-written modelDescription.xml, binaries by {rustc}"
     )
 
 
@@ -251,7 +251,7 @@ def test_packaging_with_source_date_epoch_dates_the_fmu_by_it(tmp_path):
     for name, run_env in (("epoch", env), ("head", {k: v for k, v in env.items() if k != "SOURCE_DATE_EPOCH"})):
         out = tmp_path / name
         proc = subprocess.run(
-            [sys.executable, "-m", "hydro_pismc.package", "--out", str(out), "--only", "PassThroughPlant",
+            [sys.executable, "-m", "hydro_pismc.apps.package", "--out", str(out), "--only", "PassThroughPlant",
              "--platforms", "linux64"],
             cwd=REPO, env=run_env, capture_output=True, text=True,
         )

@@ -1,4 +1,4 @@
-"""The independent numpy implementation (hydro_pismc.numpy_reference, written from MODEL.md) against
+"""The independent numpy implementation (hydro_pismc.apps.numpy_reference, written from MODEL.md) against
 MODEL.md's numbers and against the FMU closed loop (issue 5).
 
 Tolerance. Both compute the same equations in IEEE doubles in a different order, so they differ by
@@ -18,7 +18,7 @@ import math
 import numpy as np
 import pytest
 
-from hydro_pismc import numpy_reference as nr
+from hydro_pismc.apps import numpy_reference as nr
 from hydro_pismc.cosim import Scenario, run
 from test_closed_loop import fmus  # noqa: F401  (fixture)
 

@@ -12,7 +12,7 @@ import pytest
 from conftest import REPO
 
 from hydro_pismc import model_description as mdx
-from hydro_pismc import package, tables
+from hydro_pismc.apps import package, tables
 
 EXPECTED_ENTRIES = [
     "binaries/linux64/HydraulicManipulator.so",
@@ -78,7 +78,7 @@ def test_packaging_is_deterministic(tmp_path):
     for i in range(2):
         out = tmp_path / f"out{i}"
         proc = subprocess.run(
-            [sys.executable, "-m", "hydro_pismc.package", "--out", str(out), "--only", "HydraulicManipulator"],
+            [sys.executable, "-m", "hydro_pismc.apps.package", "--out", str(out), "--only", "HydraulicManipulator"],
             cwd=REPO,
             env={**os.environ, "PYTHONPATH": str(REPO / "python")},
             capture_output=True,
@@ -103,7 +103,7 @@ def test_crate_names_and_skipping(tmp_path):
 
 def test_packager_fails_loudly_on_a_bad_profile():
     proc = subprocess.run(
-        [sys.executable, "-m", "hydro_pismc.package", "--profile", "fast"],
+        [sys.executable, "-m", "hydro_pismc.apps.package", "--profile", "fast"],
         cwd=REPO,
         env={**os.environ, "PYTHONPATH": str(REPO / "python")},
         capture_output=True,
@@ -129,7 +129,7 @@ def test_readme_interface_tables_are_current():
     md = mdx.parse(REPO / "modelDescription" / "HydraulicManipulator.xml")
     begin, end = tables._markers("HydraulicManipulator")
     assert begin in text and end in text, "README.md lacks the HydraulicManipulator interface table markers"
-    assert tables.render_readme(text, [md]) == text, "run: PYTHONPATH=python python -m hydro_pismc.tables --update-readme"
+    assert tables.render_readme(text, [md]) == text, "run: .venv/bin/hydro-pismc tables --update-readme"
 
 
 @pytest.mark.parametrize("name", ["u[1]", "theta[2]", "p_L[3]", "payload", "Ps", "integrator.max_step"])

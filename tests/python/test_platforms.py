@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 from conftest import REPO
 
-from hydro_pismc import binaries, package, reference
+from hydro_pismc.apps import binaries, package, reference
 from hydro_pismc import model_description as mdx
 
 DIST = REPO / "dist"
@@ -160,7 +160,7 @@ def _hex(x: float) -> str:
 
 
 def _open_loop_through_fmi_drive(cmd: list[str], env=None) -> np.ndarray:
-    """The reference run of the plant (hydro_pismc.reference) with the inputs computed here, so
+    """The reference run of the plant (hydro_pismc.apps.reference) with the inputs computed here, so
     both platforms get the same input bits; returns every output at every communication point."""
     cfg = reference.OPEN_LOOP
     n = round(cfg["t_end"] / cfg["h"])
@@ -230,13 +230,13 @@ def test_closed_loop_win64_under_wine_matches_linux64(wine, win_programs, law, t
 
 
 def _package(out: Path, *extra: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "hydro_pismc.package", "--out", str(out), *extra],
+    return subprocess.run([sys.executable, "-m", "hydro_pismc.apps.package", "--out", str(out), *extra],
                           cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO / "python")},
                           capture_output=True, text=True)
 
 
 def _merge(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "hydro_pismc.merge", *args], cwd=REPO,
+    return subprocess.run([sys.executable, "-m", "hydro_pismc.apps.merge", *args], cwd=REPO,
                           env={**os.environ, "PYTHONPATH": str(REPO / "python")}, capture_output=True, text=True)
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from conftest import REPO
 
-from hydro_pismc import reference
+from hydro_pismc.apps import reference
 
 CSV = REPO / "tests" / "data" / "hydraulic_manipulator_open_loop.csv"
 

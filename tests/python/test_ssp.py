@@ -1,4 +1,4 @@
-"""The SSP archive of the closed loop (hydro_pismc.ssp, issue 5): fmpy's SSP reader parses it (and
+"""The SSP archive of the closed loop (hydro_pismc.apps.ssp, issue 5): fmpy's SSP reader parses it (and
 validates it against the SSP 1.0 schema), every connector and connection matches the FMUs'
 variables, and two SSP tools run it: fmpy's SSP simulation and libcosim."""
 
@@ -12,7 +12,7 @@ from conftest import REPO
 from lxml import etree
 
 from hydro_pismc import model_description as mdx
-from hydro_pismc import ssp
+from hydro_pismc.apps import ssp
 from hydro_pismc.cosim import Scenario, metrics, run
 from test_closed_loop import fmus  # noqa: F401  (fixture)
 

@@ -1,4 +1,4 @@
-"""The dask sweep (hydro_pismc.sweep, issue 5): a few runs on a LocalCluster with one worker."""
+"""The dask sweep (hydro_pismc.apps.sweep, issue 5): a few runs on a LocalCluster with one worker."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from hydro_pismc import sweep
+from hydro_pismc.apps import sweep
 from test_closed_loop import fmus  # noqa: F401  (fixture)
 from test_runner import runner  # noqa: F401  (fixture: builds the native runner)
 

@@ -196,7 +196,7 @@ def test_pick_and_place_pismc_keeps_tracking_ijc_does_not(fmus):
     of the fixed-payload runs (MODEL.md §8: ≤ 0.35° at 0 and at 10 kg), IJC sags as at 10 kg
     (15.6 / 34 / 85°), at least five times worse on every joint."""
     from hydro_pismc.cosim import Scenario, metrics, run
-    from hydro_pismc.study import PICK
+    from hydro_pismc.apps.study import PICK
 
     plant, ctrl = fmus
     pismc = metrics(run(plant, ctrl, Scenario(law="pismc_continuous", payload=0.0, changes=PICK)))["max_error_deg"]

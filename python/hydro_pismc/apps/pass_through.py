@@ -1,4 +1,4 @@
-"""The two pass-through FMUs (the benchmark floor of ``python -m hydro_pismc.bench``).
+"""The two pass-through FMUs (the benchmark floor of ``hydro-pismc bench``).
 
 ``PassThroughPlant`` and ``PassThroughController`` have the real FMUs' inputs and outputs (same
 names, value references and types) and the parameters ``cosim.run`` sets (``payload``; ``law``,
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .fmu import Fmu
+from ..fmu import Fmu
 
 JOINTS = (1, 2, 3)
 # (input base names, output base names fed by each input) per pass-through FMU.

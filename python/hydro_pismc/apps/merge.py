@@ -1,13 +1,13 @@
 """Add a binary built on another machine to a packaged FMU, under the packager's checks.
 
-    python -m hydro_pismc.merge dist/HydraulicManipulator.fmu darwin64=libhydraulic_manipulator.dylib
-                                [PLATFORM=BINARY ...] [--out OTHER.fmu]
+    hydro-pismc merge dist/HydraulicManipulator.fmu darwin64=libhydraulic_manipulator.dylib
+                      [PLATFORM=BINARY ...] [--out OTHER.fmu]
 
 PLATFORM is an FMI 2.0 platform (linux64, win64, darwin64). Each binary must be that platform's
 format and machine, carry the FMU's GUID (the same modelDescription.xml it was built from) and
-export exactly the 34 fmi2 functions (hydro_pismc.binaries.check); it goes in as
+export exactly the 34 fmi2 functions (hydro_pismc.apps.binaries.check); it goes in as
 ``binaries/<PLATFORM>/<modelIdentifier>.so|.dll|.dylib``, replacing one already there. The
-archive is rewritten deterministically (hydro_pismc.package.write_zip) and validated with fmpy;
+archive is rewritten deterministically (hydro_pismc.apps.package.write_zip) and validated with fmpy;
 ``--out`` writes a new file instead of replacing the FMU.
 """
 
@@ -21,7 +21,7 @@ import zipfile
 from pathlib import Path
 
 from . import binaries
-from . import model_description as mdx
+from .. import model_description as mdx
 from .package import PackagingError, check_archive, log, write_zip
 
 

@@ -13,10 +13,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .cosim import Result, Scenario, metrics, run  # noqa: E402
+from ..cosim import Result, Scenario, metrics, run  # noqa: E402
+from . import REPO  # noqa: E402
 
 JOINT_NAMES = ("joint 1 (waist)", "joint 2 (shoulder)", "joint 3 (elbow)")
-REPO = Path(__file__).resolve().parents[2]
 
 
 def _save(fig, png: str | Path) -> None:

@@ -1,7 +1,7 @@
 """Build and package every FMU of the workspace.
 
-    python -m hydro_pismc.package [--profile release|debug] [--out dist] [--only ID ...]
-                                  [--platforms linux64 win64]
+    hydro-pismc package [--profile release|debug] [--out dist] [--only ID ...]
+                        [--platforms linux64 win64]
 
 For each ``modelDescription/<modelIdentifier>.xml`` whose crate ``fmus/<snake_case id>/`` exists
 (an XML without its crate yet is skipped, with a note), this
@@ -12,15 +12,15 @@ For each ``modelDescription/<modelIdentifier>.xml`` whose crate ``fmus/<snake_ca
    x86_64-pc-windows-gnu`` (MinGW-w64, see .cargo/config.toml);
 2. keeps the full binary, debug info included, in ``<out>/debug/<platform>/`` (for crash
    reports) and strips the copy that goes into the FMU;
-3. checks each binary (hydro_pismc.binaries): the platform's format and machine, the XML's GUID
+3. checks each binary (hydro_pismc.apps.binaries): the platform's format and machine, the XML's GUID
    (a stale binary fails here, not in a user's tool), exactly the 34 fmi2 functions in the
    ELF/PE export table, and for linux64 no GLIBC symbol version newer than 2.17;
 4. stages ``modelDescription.xml`` (the committed XML with ``generationTool`` and
-   ``generationDateAndTime`` added, below), ``model.png`` (the icon, hydro_pismc.icon) and
+   ``generationDateAndTime`` added, below), ``model.png`` (the icon, hydro_pismc.apps.icon) and
    ``binaries/<platform>/<modelIdentifier>.so|.dll`` (no ``lib`` prefix), runs the model's
    reference run on the staged FMU through fmpy and writes ``documentation/reference_run.png``
    and ``documentation/index.html`` (the hand-written part comes from
-   ``python/hydro_pismc/docs/<modelIdentifier>.html``, the variable table from the XML);
+   ``python/hydro_pismc/apps/docs/<modelIdentifier>.html``, the variable table from the XML);
 5. zips it to ``<out>/<modelIdentifier>.fmu`` deterministically (sorted entries, fixed
    timestamps and permissions), and validates the result with fmpy.
 
@@ -38,7 +38,7 @@ part of the GUID: the packaged XML minus that one inserted run of text is the co
 byte for byte, and the same commit and toolchain give the same FMU bytes.
 
 A binary built elsewhere (darwin64 from a macOS user's own cargo build) is added to an FMU with
-``python -m hydro_pismc.merge``, under the same checks.
+``hydro-pismc merge``, under the same checks.
 
 Any failure stops the run with a non-zero exit status and says what failed.
 """
@@ -65,12 +65,10 @@ from datetime import datetime, timezone
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-from . import binaries, icon
-from . import model_description as mdx
-from . import tables
+from .. import model_description as mdx
+from . import REPO, binaries, icon, tables
 from .reference import REFERENCE_RUNS
 
-REPO = Path(__file__).resolve().parents[2]
 DOCS = Path(__file__).resolve().parent / "docs"
 # How each FMI platform is built here: cargo's target, the target given to cargo (zigbuild's
 # glibc suffix), whether cargo-zigbuild links it, the strip tool (Debian's binutils).
@@ -202,7 +200,7 @@ def generation_tool(repo: Path = REPO) -> str:
         raise PackagingError(f"{rustc} not found: install Rust through rustup") from None
     if proc.returncode != 0 or not proc.stdout.startswith("rustc "):
         raise PackagingError(f"{rustc} --version failed: {proc.stderr.strip()}")
-    return (f"hydro-pismc {version} packager (hydro_pismc.package): hand-written modelDescription.xml, "
+    return (f"hydro-pismc {version} packager (hydro_pismc.apps.package): hand-written modelDescription.xml, "
             f"binaries by {proc.stdout.strip()}")
 
 
@@ -416,7 +414,7 @@ def package_one(
     if not fragment_path.is_file():
         raise PackagingError(f"{ident}: write its documentation fragment {fragment_path}")
     if ident not in REFERENCE_RUNS:
-        raise PackagingError(f"{ident}: register its reference run in hydro_pismc.reference.REFERENCE_RUNS")
+        raise PackagingError(f"{ident}: register its reference run in hydro_pismc.apps.reference.REFERENCE_RUNS")
     out.mkdir(parents=True, exist_ok=True)
     libs = {p: cargo_build(package, crate_dir, profile, p, repo) for p in platforms}
     with tempfile.TemporaryDirectory(prefix=f"package_{ident}_") as tmp:

@@ -1,7 +1,7 @@
 """The paper's study (MODEL.md §8): PISMC against IJC at 0 and 10 kg, sign against continuous
 switching, as figures and a summary table.
 
-    python -m hydro_pismc.study --out out
+    hydro-pismc study --out out
 
 writes out/fig1_desired_trajectory.png … out/fig6_pick_and_place.png, out/summary.md and
 out/summary.csv (max, RMS and final |θ − θd| per joint, total variation of u per second, time at
@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 
 from . import figures
-from .cosim import Scenario, metrics, run, write_csv
+from ..cosim import Scenario, metrics, run, write_csv
 
 #: The grasp of the pick-and-place scenario: 0 → 10 kg at t = 1 s.
 PICK = ((1.0, "plant", {"payload": 10.0}),)

@@ -1,7 +1,7 @@
 """What an FMU binary is and exports, read from its own tables (ELF: pyelftools, PE: pefile,
 Mach-O: macholib), and the packager's checks on it.
 
-    python -m hydro_pismc.binaries PATH...     # format, machine, exports, newest GLIBC version
+    hydro-pismc binaries PATH...     # format, machine, exports, newest GLIBC version
 
 An FMI 2.0 binary for platform P must be P's format and machine, carry its modelDescription's
 GUID (binary and XML from the same build), export exactly the 34 FMI 2.0 functions, and, for

@@ -1,6 +1,6 @@
 """The closed loop under three masters, with and without ``compensate_delay`` (issue #17).
 
-    PYTHONPATH=python .venv/bin/python -m hydro_pismc.masters [--laws pismc_continuous,pismc_sign,ijc] \\
+    hydro-pismc masters [--laws pismc_continuous,pismc_sign,ijc] \\
         [--payloads 0,10] [--jobs 2] [--markdown out/masters.md]
 
 Masters: this project's Gauss–Seidel (controller first: no delay) and Jacobi masters through fmpy
@@ -21,9 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .cosim import LAWS, Scenario, metrics, run
+from ..cosim import LAWS, Scenario, metrics, run
+from . import REPO
 
-DIST = Path(__file__).resolve().parents[2] / "dist"
+DIST = REPO / "dist"
 JOINTS = (1, 2, 3)
 
 
@@ -37,7 +38,7 @@ def libcosim_run(plant_fmu, controller_fmu, law: str = "pismc_continuous", paylo
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimSlave import CosimLocalSlave
 
-    from . import model_description as mdx
+    from .. import model_description as mdx
 
     log_output_level(CosimLogLevel.WARNING)
     ex = CosimExecution.from_step_size(step_size=h_ns)

@@ -1,6 +1,6 @@
 """The closed loop as an SSP 1.0 archive (System Structure and Parameterization).
 
-    PYTHONPATH=python .venv/bin/python -m hydro_pismc.ssp --out dist/HydraulicPismc.ssp [--payload 10] \
+    hydro-pismc ssp --out dist/HydraulicPismc.ssp [--payload 10] \
         [--law ijc] [--compensate-delay]
 
 ``HydraulicPismc.ssp`` is a zip with
@@ -32,11 +32,11 @@ import zipfile
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-from . import model_description as mdx
-from .cosim import LAWS
+from .. import model_description as mdx
+from ..cosim import LAWS
+from . import REPO
 from .package import write_zip
 
-REPO = Path(__file__).resolve().parents[2]
 DIST = REPO / "dist"
 JOINTS = (1, 2, 3)
 
@@ -114,7 +114,7 @@ def system_structure(plant: mdx.ModelDescription, ctrl: mdx.ModelDescription, pa
   xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
   xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
   xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
-  generationTool="hydro-pismc hydro_pismc.ssp">
+  generationTool="hydro-pismc hydro_pismc.apps.ssp">
   <ssd:System name="HydraulicPismc" description={quoteattr(
         "Hydraulic 3-DOF manipulator under PISMC: the controller samples the plant's motor state X and "
         "commands the servo valves u. Step the controller before the plant (Gauss-Seidel); a Jacobi "

@@ -5,7 +5,7 @@ Runs ``examples/step_instructions.rs`` (the MODEL.md §8 closed loop through the
 two numbers of steps and divides the differences by the difference in steps, which cancels
 start-up and initialization. Needs valgrind (``apt install valgrind``).
 
-    python -m hydro_pismc.instructions [--steps 2000 6000]
+    hydro-pismc instructions [--steps 2000 6000]
 """
 
 from __future__ import annotations
@@ -19,7 +19,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+from . import REPO as ROOT
+
 EXAMPLE = "step_instructions"
 WRAPPERS = {"plant doStep": "plant_do_step", "controller doStep": "controller_do_step"}
 

@@ -12,9 +12,9 @@ not a translation of the Rust code; it follows the specification's equations as 
   gain certificate (α, β_s, γ bounds, γ = margin × bounds), the continuous and sign switching laws
   with the direction-preserving limit, and the IJC baseline.
 
-Library use (PYTHONPATH=python)::
+Library use::
 
-    from hydro_pismc.numpy_reference import run
+    from hydro_pismc.apps.numpy_reference import run
     from hydro_pismc.cosim import Scenario, metrics
     r = run(Scenario(law="pismc_continuous", payload=10.0, t_end=0.5))   # a cosim.Result
     print(metrics(r)["max_error_deg"])
@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cosim import LAWS, Result, Scenario, metrics
+from ..cosim import LAWS, Result, Scenario, metrics
 
 # §5 defaults, by the FMUs' variable names.
 PLANT_DEFAULTS = {
@@ -453,7 +453,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{key:>16}: " + "  ".join(f"{v:10.4g}" for v in values))
     print(f"{'wall time':>16}: {r.wall_time_s:.2f} s")
     if args.csv:
-        from .cosim import write_csv
+        from ..cosim import write_csv
 
         write_csv(r, args.csv)
     return 0

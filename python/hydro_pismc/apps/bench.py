@@ -1,6 +1,6 @@
 """Throughput benchmarks (issue 5): every figure measured in this one run, medians and ratios.
 
-    PYTHONPATH=python .venv/bin/python -m hydro_pismc.bench [--repeat 5] [--numpy-repeat 3]
+    hydro-pismc bench [--repeat 5] [--numpy-repeat 3]
         [--no-criterion] [--json out/bench.json]
 
 1. Criterion (``cargo bench --bench plant``, ``cargo bench --bench fmu``; medians from
@@ -13,7 +13,7 @@
 3. The native runner (``target/release/hydro-pismc-run``, through the C ABI): the same loop on
    both pairs, loop alone and with instantiate + initialize, and the first run with loading
    (unzip + dlopen); its speed-up over fmpy.
-4. The numpy reference (``hydro_pismc.numpy_reference``): the same loop in plain numpy.
+4. The numpy reference (``hydro_pismc.apps.numpy_reference``): the same loop in plain numpy.
 
 Real and pass-through runs alternate, and each fmpy round is followed by a native run, so a drift
 of the machine's speed hits both sides of every ratio alike.
@@ -30,9 +30,9 @@ import sys
 import time
 from pathlib import Path
 
-from .cosim import Scenario, run
+from ..cosim import Scenario, run
+from . import REPO
 
-REPO = Path(__file__).resolve().parents[2]
 DIST = REPO / "dist"
 RUNNER = REPO / "target" / "release" / "hydro-pismc-run"
 
@@ -185,7 +185,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     for f in ("HydraulicManipulator", "PismcController", "PassThroughPlant", "PassThroughController"):
         if not (DIST / f"{f}.fmu").is_file():
-            print(f"dist/{f}.fmu is missing: run python -m hydro_pismc.package first", file=sys.stderr)
+            print(f"dist/{f}.fmu is missing: run hydro-pismc package first", file=sys.stderr)
             return 1
     fig: dict = {"machine": {"cpus": os.cpu_count(), "python": sys.version.split()[0]}}
 
@@ -246,7 +246,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{f['real'] / fig['native_command_s']:.1f}x (whole command incl. process start and load) (goal >= 20x)",
         f"  per-round ratios {min(f['speedup_rounds']):.1f}-{max(f['speedup_rounds']):.1f}x; best of the rounds on "
         f"each side: fmpy {f['real_best']:.3f} s / native {f['native_best'] * 1e3:.2f} ms = {f['speedup_best']:.1f}x",
-        "", "-- numpy reference (hydro_pismc.numpy_reference) --",
+        "", "-- numpy reference (hydro_pismc.apps.numpy_reference) --",
         f"numpy loop: {fig['numpy_s']:.2f} s = {fig['numpy_s'] / f['real']:.1f}x the fmpy loop, "
         f"{fig['numpy_s'] / nr['median_loop_s']:.0f}x the native runner",
     ]

@@ -1,7 +1,7 @@
 """The FMUs' icons (``model.png`` at the archive root, FMI 2.0 section 2.3), drawn with the
 standard library only.
 
-    python -m hydro_pismc.icon MODEL_IDENTIFIER OUT.png
+    hydro-pismc icon MODEL_IDENTIFIER OUT.png
 
 Each icon is a 256 x 256 RGBA PNG: a rounded tile with a glyph on it, nothing from a font or a
 plotting library. The plant shows a 3-link arm on its base with the hydraulic actuator at the
@@ -246,7 +246,7 @@ def icon(model_identifier: str) -> bytes:
     try:
         draw = DRAW[model_identifier]
     except KeyError:
-        raise KeyError(f"{model_identifier}: no icon; add its drawing to hydro_pismc.icon.DRAW") from None
+        raise KeyError(f"{model_identifier}: no icon; add its drawing to hydro_pismc.apps.icon.DRAW") from None
     c = Canvas()
     draw(c)
     return c.png()
@@ -255,7 +255,7 @@ def icon(model_identifier: str) -> bytes:
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
     if len(args) != 2 or args[0] not in DRAW:
-        print(f"usage: python -m hydro_pismc.icon {{{','.join(DRAW)}}} OUT.png", file=sys.stderr)
+        print(f"usage: hydro-pismc icon {{{','.join(DRAW)}}} OUT.png", file=sys.stderr)
         return 2
     Path(args[1]).write_bytes(icon(args[0]))
     return 0

@@ -1,21 +1,21 @@
 """Closed-loop sweeps on dask.distributed: grid and Monte Carlo designs, one task per run.
 
-Command line (PYTHONPATH=python, the venv's Python)::
+Command line::
 
     # law x payload grid at nominal parameters, 2 local workers
-    python -m hydro_pismc.sweep grid --laws pismc_continuous,pismc_sign,ijc --payloads 0:10:6 \\
+    hydro-pismc sweep grid --laws pismc_continuous,pismc_sign,ijc --payloads 0:10:6 \\
         --out out/sweep_grid.csv --plot out/sweep_grid.png
     # 1,000 runs: payload ~ U(0, 10) kg, beta_e, Kt, Jm, Bm, Dm, Ps each x U(0.7, 1.3) on the plant
-    python -m hydro_pismc.sweep mc --runs 1000 --spread 0.3 --laws pismc_continuous,ijc \\
+    hydro-pismc sweep mc --runs 1000 --spread 0.3 --laws pismc_continuous,ijc \\
         --out out/sweep_mc.csv --plot out/sweep_mc.png
     # the same on a running cluster
-    python -m hydro_pismc.sweep mc --runs 1000 --scheduler tcp://host:8786 --out out/mc.csv
+    hydro-pismc sweep mc --runs 1000 --scheduler tcp://host:8786 --out out/mc.csv
     # plots of a finished table
-    python -m hydro_pismc.sweep plot out/sweep_mc.csv --png out/sweep_mc.png
+    hydro-pismc sweep plot out/sweep_mc.csv --png out/sweep_mc.png
 
 Library::
 
-    from hydro_pismc import sweep
+    from hydro_pismc.apps import sweep
     specs = sweep.grid(laws=["pismc_continuous", "ijc"], payloads=[0, 5, 10])
     rows = sweep.run_sweep(specs, workers=2)          # a LocalCluster, closed when done
     sweep.write_table(rows, "out/grid.csv")
@@ -53,7 +53,8 @@ from pathlib import Path
 
 import numpy as np
 
-REPO = Path(__file__).resolve().parents[2]
+from . import REPO
+
 DIST = REPO / "dist"
 RUNNER = REPO / "target" / "release" / "hydro-pismc-run"
 PLUGIN = "hydro-pismc-fmus"
@@ -70,7 +71,7 @@ WITHIN_DEG = 0.5
 
 def nominal_plant_parameters(plant_fmu: str | Path = DIST / "HydraulicManipulator.fmu") -> dict[str, float]:
     """Start values of the perturbed parameters, from the FMU's own modelDescription.xml."""
-    from . import model_description as mdx
+    from .. import model_description as mdx
 
     with zipfile.ZipFile(plant_fmu) as zf:
         md = mdx.parse(zf.read("modelDescription.xml"))
@@ -261,7 +262,7 @@ def run_one(s: dict, nominal: dict, backend: str = "native", files_hint: tuple |
                 raise RuntimeError(out.get("error", "the runner reported a failure"))
             m = {k: [math.nan if x is None else x for x in out[k]] for k in METRICS}
         else:
-            from .cosim import Scenario, metrics, run
+            from ..cosim import Scenario, metrics, run
 
             sc = Scenario(law=s["law"], payload=s["payload"], h=s["h"], t_end=s["t_end"], master=s["master"],
                           plant=plant, controller=ctrl)
