@@ -182,8 +182,15 @@ def readme() -> str:
 
 
 def test_readme_lists_every_module():
+    # The architecture block: a directory at the margin, its modules two spaces in.
     block = readme().split("## Architecture at a glance", 1)[1].split("```", 2)[1]
-    listed = set(re.findall(r"^\s+((?:apps/)?\w+\.py)\b", block, re.M))
+    listed, folder = set(), None
+    for line in block.splitlines():
+        if line[:1] not in ("", " "):
+            head = line.split()[0]
+            folder = head[len("python/hydro_pismc/"):] if head.startswith("python/hydro_pismc/") else None
+        elif folder is not None and (m := re.match(r"  (\w+\.py)\s", line)):
+            listed.add(folder + m[1])
     expected = {str(p.relative_to(PACKAGE)) for p in PACKAGE.rglob("*.py") if p.name != "__init__.py"}
     assert listed == expected, f"missing: {sorted(expected - listed)}, not modules: {sorted(listed - expected)}"
 

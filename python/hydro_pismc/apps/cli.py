@@ -20,14 +20,14 @@ COMMANDS: dict[str, str] = {
     "sweep": "grid and Monte Carlo sweeps on dask (grid, mc, plot)",
     "numpy-reference": "the closed loop in plain numpy, written from MODEL.md (an independent check)",
     "reference": "the plant's open-loop reference run (CSV, PNG)",
-    "bench": "throughput: criterion, fmpy loop vs the pass-through floor, native runner, numpy",
-    "instructions": "callgrind instructions per closed-loop step, plant doStep and controller doStep",
     "package": "build and package every FMU into dist/ (linux64, win64), checked and validated",
     "merge": "add a binary built elsewhere (darwin64) to a packaged FMU, under the packager's checks",
     "binaries": "a binary's format, machine, exports and newest GLIBC version",
     "icon": "draw an FMU's model.png",
     "ssp": "the closed loop as an SSP archive (dist/HydraulicPismc.ssp)",
     "tables": "the README's interface tables from the model descriptions (--update-readme, --check-readme)",
+    "bench": "throughput: criterion, fmpy loop vs the pass-through floor, native runner, numpy",
+    "instructions": "callgrind instructions per closed-loop step, plant doStep and controller doStep",
 }
 
 
