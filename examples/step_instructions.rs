@@ -1,6 +1,6 @@
 //! The closed loop of MODEL.md §8 (10 kg, continuous law, h = 1e-4) for N steps (argv[1]),
 //! through the FMI layer as benches/fmu.rs drives it, for instruction counts under callgrind
-//! (`python -m hydro_pismc.instructions`): the plant's and the controller's doStep sit behind
+//! (`hydro-pismc instructions`): the plant's and the controller's doStep sit behind
 //! non-inlined wrappers so that callgrind's inclusive counts attribute them. Two runs of
 //! different N, differenced, cancel start-up and initialization.
 #[path = "../benches/common/mod.rs"]

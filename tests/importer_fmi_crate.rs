@@ -3,7 +3,7 @@
 //! the closed loop Gauss–Seidel for 0.5 s; the result matches the same loop run in-process on
 //! the FMI layer, and an FMU state survives a serialize/deserialize round trip through it.
 //!
-//! Needs `python -m hydro_pismc.package --out dist` first (scripts/test.sh packages before
+//! Needs `.venv/bin/hydro-pismc package --out dist` first (scripts/test.sh packages before
 //! `cargo test`); a missing dist/ is a failure, not a skip.
 
 use fmi::fmi2::import::Fmi2Import;
@@ -36,7 +36,7 @@ fn packaged(name: &str) -> PathBuf {
         .join(name);
     assert!(
         path.is_file(),
-        "{} is missing: run `PYTHONPATH=python .venv/bin/python -m hydro_pismc.package --out dist` \
+        "{} is missing: run `.venv/bin/hydro-pismc package --out dist` \
          (bash scripts/test.sh does) before cargo test",
         path.display()
     );

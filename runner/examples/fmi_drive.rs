@@ -10,7 +10,7 @@
 //! Every number is the 16-digit hex of an f64's bits. Standard input holds N + 1 lines of input
 //! values (one per communication point k = 0..=N); for each k the driver sets them, writes one
 //! line of output values, and, for k < N, calls fmi2DoStep(k·h, h). The call pattern of
-//! `hydro_pismc.reference.plant_open_loop`.
+//! `hydro_pismc.apps.reference.plant_open_loop`.
 
 use std::io::{BufRead, Write};
 

@@ -1,4 +1,4 @@
-//! hydro-pismc-run: the closed loop of `python -m hydro_pismc.cosim`, natively.
+//! hydro-pismc-run: the closed loop of `hydro-pismc cosim`, natively.
 //!
 //! Loads the packaged `.fmu` files (unzipped to a temporary directory, or extracted directories
 //! used in place) through the FMI 2.0 C ABI and runs the controller–plant loop with the same call
