@@ -185,7 +185,8 @@ fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// Every `.rs` file under `dir`, skipping build output (`target`, `dist`) and hidden directories.
+/// Every `.rs` file under `dir`, skipping build output (`target`, `dist`, and any other cargo
+/// target directory, which cargo marks with a `CACHEDIR.TAG`) and hidden directories.
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     let mut entries: Vec<_> = std::fs::read_dir(dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
@@ -195,7 +196,9 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for path in entries {
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         if path.is_dir() {
-            if !(name.starts_with('.') || name == "target" || name == "dist") {
+            let build_output =
+                name == "target" || name == "dist" || path.join("CACHEDIR.TAG").is_file();
+            if !(name.starts_with('.') || build_output) {
                 rust_files(&path, out);
             }
         } else if name.ends_with(".rs") {
