@@ -42,8 +42,10 @@ impl PoseTrig {
         // The libm crate (musl's algorithms in Rust, < 1 ulp) rather than the host's libm: the
         // plant's arithmetic then does not depend on the host's libm or on which sincos build it
         // picks for the CPU.
-        let (s2, c2) = libm::sincos(theta[1]);
-        let (s3, c3) = libm::sincos(theta[2]);
+        Self::at(theta, libm::sincos(theta[1]), libm::sincos(theta[2]))
+    }
+
+    fn at(theta: &Vector3<f64>, (s2, c2): (f64, f64), (s3, c3): (f64, f64)) -> Self {
         Self {
             theta2: theta[1],
             theta3: theta[2],
@@ -69,18 +71,11 @@ impl PoseTrig {
     /// sub-step lie a few 1e-4 rad from its start. Within a few ulp of [`PoseTrig::of`], at a
     /// fraction of its cost; an angle farther away gets its own sin and cos.
     pub fn near(&self, theta: &Vector3<f64>) -> Self {
-        let (s2, c2) = shifted(self.s2, self.c2, theta[1] - self.theta2)
+        let joint2 = shifted(self.s2, self.c2, theta[1] - self.theta2)
             .unwrap_or_else(|| libm::sincos(theta[1]));
-        let (s3, c3) = shifted(self.s3, self.c3, theta[2] - self.theta3)
+        let joint3 = shifted(self.s3, self.c3, theta[2] - self.theta3)
             .unwrap_or_else(|| libm::sincos(theta[2]));
-        Self {
-            theta2: theta[1],
-            theta3: theta[2],
-            s2,
-            c2,
-            s3,
-            c3,
-        }
+        Self::at(theta, joint2, joint3)
     }
 }
 
