@@ -226,9 +226,12 @@ fn generate(path: &Path, md: &ModelDescription) -> String {
         } else {
             kind
         };
-        if let Some(other) = seen.insert((api, v.value_reference), v.name.clone()) {
+        // Unique across all types, not only within one (which FMI 2.0 would allow): a tool that
+        // keys variables by number alone cannot then mix up a Real and a Boolean.
+        if let Some(other) = seen.insert(v.value_reference, v.name.clone()) {
             panic!(
-                "{}: {} and {} share {api} valueReference {}",
+                "{}: {} and {} share valueReference {}; value references are unique across \
+                 types here (Real 1-299, Integer 301-399, Boolean 401-499)",
                 path.display(),
                 other,
                 v.name,

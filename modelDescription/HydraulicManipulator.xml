@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="HydraulicManipulator"
-  guid="{ec4afb6a-5ff8-03d2-81d7-07ceacf4e962}"
+  guid="{d1eaf542-5e26-b2c3-ff72-bc093b4e4714}"
   description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u)."
   author="hydro-pismc"
   version="0.1.0"
@@ -270,22 +270,22 @@
     <ScalarVariable name="integrator.max_step" valueReference="150" causality="parameter" variability="fixed" initial="exact" description="Largest classical-RK4 sub-step; each doStep starts from ceil(h/max_step) equal sub-steps, refined where a stiffness bound or the embedded error estimate (fmi2SetupExperiment tolerance, default 1e-6) requires, and lands exactly on t+h">
       <Real unit="s" start="0.0001"/>
     </ScalarVariable>
-    <ScalarVariable name="limit_excursion[1]" valueReference="1" causality="output" variability="discrete" description="True while joint 1 is outside its Table 1 angle or speed limit (reported, never clamped)">
+    <ScalarVariable name="limit_excursion[1]" valueReference="401" causality="output" variability="discrete" description="True while joint 1 is outside its Table 1 angle or speed limit (reported, never clamped)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="limit_excursion[2]" valueReference="2" causality="output" variability="discrete" description="True while joint 2 is outside its Table 1 angle or speed limit (reported, never clamped)">
+    <ScalarVariable name="limit_excursion[2]" valueReference="402" causality="output" variability="discrete" description="True while joint 2 is outside its Table 1 angle or speed limit (reported, never clamped)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="limit_excursion[3]" valueReference="3" causality="output" variability="discrete" description="True while joint 3 is outside its Table 1 angle or speed limit (reported, never clamped)">
+    <ScalarVariable name="limit_excursion[3]" valueReference="403" causality="output" variability="discrete" description="True while joint 3 is outside its Table 1 angle or speed limit (reported, never clamped)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="pressure_saturated[1]" valueReference="4" causality="output" variability="discrete" description="True while joint 1's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
+    <ScalarVariable name="pressure_saturated[1]" valueReference="404" causality="output" variability="discrete" description="True while joint 1's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="pressure_saturated[2]" valueReference="5" causality="output" variability="discrete" description="True while joint 2's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
+    <ScalarVariable name="pressure_saturated[2]" valueReference="405" causality="output" variability="discrete" description="True while joint 2's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="pressure_saturated[3]" valueReference="6" causality="output" variability="discrete" description="True while joint 3's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
+    <ScalarVariable name="pressure_saturated[3]" valueReference="406" causality="output" variability="discrete" description="True while joint 3's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
       <Boolean/>
     </ScalarVariable>
   </ModelVariables>

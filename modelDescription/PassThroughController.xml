@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PassThroughController" guid="{1e0d4818-66a2-210b-bee8-d492dc5fb2c1}" description="Benchmark floor: a trivial pass-through with the PismcController's inputs, outputs and the law and u_max parameters (same names, value references and types). doStep copies the inputs theta_m[i], omega_m[i], alpha_m[i] into u[i], sigma[i], theta_d[i] and theta_m[i] into e[i]. It does no control: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PassThroughController" guid="{7aa3961b-6edf-7cc8-8907-74b813fd85b0}" description="Benchmark floor: a trivial pass-through with the PismcController's inputs, outputs and the law and u_max parameters (same names, value references and types). doStep copies the inputs theta_m[i], omega_m[i], alpha_m[i] into u[i], sigma[i], theta_d[i] and theta_m[i] into e[i]. It does no control: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PassThroughController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -128,7 +128,7 @@
     <ScalarVariable name="e[3]" valueReference="42" causality="output" variability="discrete" description="Link tracking error theta - theta_d at t_k, joint 3">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="law" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Control law (accepted and ignored: the pass-through does no control)">
+    <ScalarVariable name="law" valueReference="301" causality="parameter" variability="fixed" initial="exact" description="Control law (accepted and ignored: the pass-through does no control)">
       <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="u_max" valueReference="158" causality="parameter" variability="fixed" initial="exact" description="Valve command limit u_max (read by the master; unused)">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PassThroughPlant" guid="{e74776c4-98e7-166b-9eab-a63ed26305fd}" description="Benchmark floor: a trivial pass-through with the HydraulicManipulator's inputs, outputs and payload parameter (same names, value references and types). doStep copies the held inputs u[i] into every Real output of joint i; the Boolean outputs stay false. It does no physics: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PassThroughPlant" guid="{7099f00e-e86b-a2a5-ca47-df81597452bd}" description="Benchmark floor: a trivial pass-through with the HydraulicManipulator's inputs, outputs and payload parameter (same names, value references and types). doStep copies the held inputs u[i] into every Real output of joint i; the Boolean outputs stay false. It does no physics: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PassThroughPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -111,22 +111,22 @@
     <ScalarVariable name="payload" valueReference="100" causality="parameter" variability="fixed" initial="exact" description="Payload (accepted and ignored: the pass-through does no physics)">
       <Real unit="kg" min="0.0" max="10.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="limit_excursion[1]" valueReference="1" causality="output" variability="discrete" description="True while joint 1 is outside its Table 1 angle or speed limit (reported, never clamped)">
+    <ScalarVariable name="limit_excursion[1]" valueReference="401" causality="output" variability="discrete" description="True while joint 1 is outside its Table 1 angle or speed limit (reported, never clamped)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="limit_excursion[2]" valueReference="2" causality="output" variability="discrete" description="True while joint 2 is outside its Table 1 angle or speed limit (reported, never clamped)">
+    <ScalarVariable name="limit_excursion[2]" valueReference="402" causality="output" variability="discrete" description="True while joint 2 is outside its Table 1 angle or speed limit (reported, never clamped)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="limit_excursion[3]" valueReference="3" causality="output" variability="discrete" description="True while joint 3 is outside its Table 1 angle or speed limit (reported, never clamped)">
+    <ScalarVariable name="limit_excursion[3]" valueReference="403" causality="output" variability="discrete" description="True while joint 3 is outside its Table 1 angle or speed limit (reported, never clamped)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="pressure_saturated[1]" valueReference="4" causality="output" variability="discrete" description="True while joint 1's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
+    <ScalarVariable name="pressure_saturated[1]" valueReference="404" causality="output" variability="discrete" description="True while joint 1's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="pressure_saturated[2]" valueReference="5" causality="output" variability="discrete" description="True while joint 2's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
+    <ScalarVariable name="pressure_saturated[2]" valueReference="405" causality="output" variability="discrete" description="True while joint 2's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="pressure_saturated[3]" valueReference="6" causality="output" variability="discrete" description="True while joint 3's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
+    <ScalarVariable name="pressure_saturated[3]" valueReference="406" causality="output" variability="discrete" description="True while joint 3's load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)">
       <Boolean/>
     </ScalarVariable>
   </ModelVariables>

@@ -2,7 +2,7 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="PismcController"
-  guid="{844c7c5d-beec-4347-3976-8e952d43b8b1}"
+  guid="{93aa6f73-c42a-8f8b-b425-d11461c2f76e}"
   description="Proportional-Integral Sliding Mode Control of the hydraulic 3-DOF arm with the chattering-free continuous switching function, and the Independent Joint Control baseline. Sampled-data: each doStep(t_k, h) samples the inputs at t_k, computes u_k and holds it over [t_k, t_k+h]; outputs do not depend directly on inputs. Couple controller first, then plant (Gauss-Seidel): set the controller's inputs from the plant's outputs at t_k, step the controller, pass u to the plant, step the plant. A Jacobi master adds one sample of delay."
   author="hydro-pismc"
   version="0.1.0"
@@ -204,19 +204,19 @@
     <ScalarVariable name="e[3]" valueReference="42" causality="output" variability="discrete" description="Link tracking error theta - theta_d at t_k, joint 3">
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
-    <ScalarVariable name="law" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Control law: 1 = pismc_continuous (PISMC with the continuous switching function (25)), 2 = pismc_sign (PISMC with the sign function), 3 = ijc (the Independent Joint Control baseline, eq. 26)">
+    <ScalarVariable name="law" valueReference="301" causality="parameter" variability="fixed" initial="exact" description="Control law: 1 = pismc_continuous (PISMC with the continuous switching function (25)), 2 = pismc_sign (PISMC with the sign function), 3 = ijc (the Independent Joint Control baseline, eq. 26)">
       <Integer min="1" max="3" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="clip_per_component" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Clip each command component alone instead of the direction-preserving limit (shows the failure of MODEL.md 7.2)">
+    <ScalarVariable name="clip_per_component" valueReference="401" causality="parameter" variability="fixed" initial="exact" description="Clip each command component alone instead of the direction-preserving limit (shows the failure of MODEL.md 7.2)">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="nominal_at_goal" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Nominal pose = theta_goal; false: use nominal_theta">
+    <ScalarVariable name="nominal_at_goal" valueReference="402" causality="parameter" variability="fixed" initial="exact" description="Nominal pose = theta_goal; false: use nominal_theta">
       <Boolean start="true"/>
     </ScalarVariable>
-    <ScalarVariable name="external_reference" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Track the *_ref inputs instead of the built-in septic move">
+    <ScalarVariable name="external_reference" valueReference="403" causality="parameter" variability="fixed" initial="exact" description="Track the *_ref inputs instead of the built-in septic move">
       <Boolean start="false"/>
     </ScalarVariable>
-    <ScalarVariable name="gamma_from_certificate" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="gamma = gamma_margin x the certificate's lower bounds; false: use gamma[i]">
+    <ScalarVariable name="gamma_from_certificate" valueReference="404" causality="parameter" variability="fixed" initial="exact" description="gamma = gamma_margin x the certificate's lower bounds; false: use gamma[i]">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="gamma[1]" valueReference="100" causality="parameter" variability="tunable" initial="exact" description="Switching gain gamma1 (used when gamma_from_certificate is false)">
@@ -408,10 +408,10 @@
     <ScalarVariable name="gamma_effective[3]" valueReference="207" causality="calculatedParameter" variability="fixed" description="Switching gain gamma3 in use">
       <Real unit="1"/>
     </ScalarVariable>
-    <ScalarVariable name="gamma_certified" valueReference="5" causality="calculatedParameter" variability="fixed" description="The gamma in use exceed the certificate's bounds (a warning is logged when they do not)">
+    <ScalarVariable name="gamma_certified" valueReference="405" causality="calculatedParameter" variability="fixed" description="The gamma in use exceed the certificate's bounds (a warning is logged when they do not)">
       <Boolean/>
     </ScalarVariable>
-    <ScalarVariable name="compensate_delay" valueReference="6" causality="parameter" variability="tunable" initial="exact" description="For masters that give the plant u one sample late (Jacobi: libcosim, Ecos, PyFMI's Master): doStep(t_k, h) outputs the command for the next interval, computed at the plant state predicted for t_k + h from the inputs at t_k, the command in force and the controller's own model. Leave false under a Gauss-Seidel master (controller first)">
+    <ScalarVariable name="compensate_delay" valueReference="406" causality="parameter" variability="tunable" initial="exact" description="For masters that give the plant u one sample late (Jacobi: libcosim, Ecos, PyFMI's Master): doStep(t_k, h) outputs the command for the next interval, computed at the plant state predicted for t_k + h from the inputs at t_k, the command in force and the controller's own model. Leave false under a Gauss-Seidel master (controller first)">
       <Boolean start="false"/>
     </ScalarVariable>
     <ScalarVariable name="prediction_payload" valueReference="160" causality="parameter" variability="tunable" initial="exact" description="Payload of the model compensate_delay predicts with: the payload expected (the prediction is best when it is the payload held)">

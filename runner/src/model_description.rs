@@ -131,7 +131,7 @@ mod tests {
         let law = md.variable("law").unwrap();
         assert_eq!(
             (law.value_reference, law.value_type),
-            (1, ValueType::Integer)
+            (301, ValueType::Integer)
         );
         assert_eq!(md.variable("u[1]").unwrap().causality, "output");
     }

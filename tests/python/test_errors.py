@@ -117,7 +117,8 @@ def test_outputs_cannot_be_set(make_plant):
     plant, messages = make_plant(LOADED)
     twin, _ = make_plant(LOADED)
     refused(messages, lambda: plant.set({"theta[2]": 0.0}), mentions="theta[2]")
-    refused(messages, lambda: plant.slave.setBoolean([1], [True]), mentions="limit_excursion[1]")
+    excursion = plant.vr("limit_excursion[1]")
+    refused(messages, lambda: plant.slave.setBoolean([excursion], [True]), mentions="limit_excursion[1]")
     keeps_stepping(plant, twin)
 
 
@@ -155,7 +156,7 @@ def test_wrong_variable_types(make_plant):
     # 11 is theta_m[1], a Real; no Boolean or Integer has it.
     refused(messages, lambda: plant.slave.getBoolean([11]), mentions="11")
     refused(messages, lambda: plant.slave.getInteger([11]), mentions="11")
-    refused(messages, lambda: plant.slave.setInteger([1], [1]), mentions="1")
+    refused(messages, lambda: plant.slave.setInteger([1], [1]), mentions="1")  # u[1]
     refused(messages, lambda: plant.slave.setBoolean([100], [True]), mentions="100")  # payload
     assert plant.get1("u[1]") == 0.0
     keeps_stepping(plant, twin)
