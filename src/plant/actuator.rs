@@ -20,13 +20,19 @@ pub fn spool_displacement(a: &ActuatorParams, u: f64) -> f64 {
     a.kv * sat
 }
 
-/// sgn with sgn(0) = +1 (§3), the side of the valve that is open.
-fn sgn(x: f64) -> f64 {
-    if x >= 0.0 {
+/// sgn(xv) with sgn(0) = +1 (§3): the side of the valve that is open.
+pub fn open_side(xv: f64) -> f64 {
+    if xv >= 0.0 {
         1.0
     } else {
         -1.0
     }
+}
+
+/// Ps − sgn(xv) PL for a valve open to `side` ([`open_side`]): the pressure drop across the open
+/// orifice, the square root's argument in [`flow_gain`]; at or below zero the clamp is active.
+pub fn pressure_margin(ps: f64, side: f64, p_l: f64) -> f64 {
+    ps - side * p_l
 }
 
 /// Kq = Cd w sqrt(max(Ps − sgn(xv) PL, 0) / ρ): flow gain, m²/s (QL = Kq xv).
@@ -45,12 +51,12 @@ pub fn orifice_coefficient(a: &ActuatorParams) -> f64 {
 /// [`flow_gain`] with the orifice coefficient Cd w / √ρ and the supply pressure given, for a
 /// caller that evaluates many states of one valve.
 pub fn flow_gain_from(orifice: f64, ps: f64, xv: f64, p_l: f64) -> f64 {
-    orifice * (ps - sgn(xv) * p_l).max(0.0).sqrt()
+    orifice * pressure_margin(ps, open_side(xv), p_l).max(0.0).sqrt()
 }
 
 /// True when the square-root clamp of [`flow_gain`] is active: Ps − sgn(xv) PL ≤ 0.
 pub fn pressure_saturated(a: &ActuatorParams, xv: f64, p_l: f64) -> bool {
-    a.ps - sgn(xv) * p_l <= 0.0
+    pressure_margin(a.ps, open_side(xv), p_l) <= 0.0
 }
 
 /// The per-joint third-order form of §3 (the paper's A_i third row, N_i, B_i, F_i, W_i):

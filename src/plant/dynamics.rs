@@ -68,28 +68,9 @@ impl Dynamics {
         &self.arm
     }
 
-    /// The time derivative with the link torque T, from one evaluation of the arm: what an
-    /// integrator evaluating the slope at each new state gets, and what the plant reports there.
-    pub fn derivatives_and_link_torque(
-        &self,
-        x: &PlantState,
-        u: &Vector3<f64>,
-    ) -> (PlantState, Vector3<f64>) {
-        let (alpha_m, tau) = self.motor_acceleration_and_link_torque(x);
-        (
-            PlantState {
-                theta_m: x.omega_m,
-                omega_m: alpha_m,
-                p_l: self.pressure_rate(x, u),
-            },
-            tau,
-        )
-    }
-
     /// θ̈m together with the arm terms it was computed from.
     fn acceleration_and_arm(&self, x: &PlantState) -> (Vector3<f64>, ArmDynamics) {
-        let pose = PoseTrig::of(&(x.theta_m * self.actuator.ng));
-        self.acceleration_and_arm_at(x, &pose)
+        self.acceleration_and_arm_at(x, &self.pose(x))
     }
 
     /// The link angles' sines and cosines at `x` (for [`Dynamics::derivatives_near`]).
@@ -126,7 +107,16 @@ impl Dynamics {
         &self,
         x: &PlantState,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        let (alpha_m, arm) = self.acceleration_and_arm(x);
+        self.acceleration_and_link_torque_at(x, &self.pose(x))
+    }
+
+    /// θ̈m and T at `x` with the pose's sines and cosines given.
+    fn acceleration_and_link_torque_at(
+        &self,
+        x: &PlantState,
+        pose: &PoseTrig,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let (alpha_m, arm) = self.acceleration_and_arm_at(x, pose);
         (
             alpha_m,
             arm.m * (alpha_m * self.actuator.ng) + arm.c + arm.g,
@@ -172,16 +162,16 @@ impl Dynamics {
         }
     }
 
-    /// [`Dynamics::derivatives_and_link_torque`] that also returns the pose's sines and cosines
-    /// (the next step's base for [`Dynamics::derivatives_near`]).
+    /// The time derivative, the link torque T and the link angles' sines and cosines at `x`,
+    /// from one evaluation of the arm: what the integrator gets at each new state, what the
+    /// plant reports there, and the next step's base for [`Dynamics::derivatives_near`].
     pub fn derivatives_link_torque_and_pose(
         &self,
         x: &PlantState,
         u: &Vector3<f64>,
     ) -> (PlantState, Vector3<f64>, PoseTrig) {
         let pose = self.pose(x);
-        let (alpha_m, arm) = self.acceleration_and_arm_at(x, &pose);
-        let tau = arm.m * (alpha_m * self.actuator.ng) + arm.c + arm.g;
+        let (alpha_m, tau) = self.acceleration_and_link_torque_at(x, &pose);
         (
             PlantState {
                 theta_m: x.omega_m,

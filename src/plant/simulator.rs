@@ -5,7 +5,7 @@ use core::fmt;
 use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::actuator::{pressure_saturated, spool_displacement};
+use super::actuator::{open_side, pressure_margin, pressure_saturated, spool_displacement};
 use super::arm::PoseTrig;
 use super::dynamics::{equilibrium, link_torque, motor_acceleration, Dynamics};
 use super::integrator::{integrate_controlled, integrate_from, ControlFailure, ErrorControl};
@@ -252,6 +252,8 @@ fn stiff_grid(
 
 /// The checked result of a step: a finite state and outputs, with the report for it (the clamp
 /// flags from sgn(xv) per joint, `side`, and the supply pressure `ps`).
+// Inlined into the step (as `surely_within` and `integrate_controlled` are): measured fewer
+// instructions per step than a call (`hydro-pismc instructions`).
 #[inline(always)]
 fn finish(
     next: PlantState,
@@ -271,9 +273,11 @@ fn finish(
     if !finite {
         return Err(PlantError::NonFinite);
     }
-    // The clamp's own test (actuator::pressure_saturated): Ps − sgn(xv) PL ≤ 0.
+    // The clamp's own test (actuator::pressure_saturated) with each valve's open side known.
     let report = StepReport {
-        pressure_saturated: core::array::from_fn(|i| ps - side[i] * next.p_l[i] <= 0.0),
+        pressure_saturated: core::array::from_fn(|i| {
+            pressure_margin(ps, side[i], next.p_l[i]) <= 0.0
+        }),
         substeps,
         rejected,
     };
@@ -445,18 +449,11 @@ impl Plant {
         }
         let u = self.u;
         let a = &self.params.actuator;
-        // sgn(xv) per joint, with xv = 0 on the positive side (as the clamp's own test).
-        let side = u.map(|u| {
-            if spool_displacement(a, u) >= 0.0 {
-                1.0
-            } else {
-                -1.0
-            }
-        });
+        // The open side of each valve, for the clamp's kink and flags below.
+        let side = u.map(|u| open_side(spool_displacement(a, u)));
         if h == 0.0 {
-            let (_, tau, pose) = dynamics.derivatives_link_torque_and_pose(&self.state, &u);
-            let alpha_m = dynamics.motor_acceleration(&self.state);
-            return finish(self.state, &side, a.ps, 0, 0, (alpha_m, tau, pose));
+            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&self.state, &u);
+            return finish(self.state, &side, a.ps, 0, 0, (slope.omega_m, tau, pose));
         }
         let budget = substep_budget(h);
         // The grid of max_step: no division when h ≤ max_step (the usual co-simulation step).
@@ -489,7 +486,8 @@ impl Plant {
         };
         // The valve clamp's kink: a joint's pressure margin Ps − sgn(xv) PL changes sign.
         let kink = |y: &SVector<f64, 9>, next: &SVector<f64, 9>| {
-            let open = |v: &SVector<f64, 9>, i: usize| a.ps - side[i] * v[6 + i] > 0.0;
+            let open =
+                |v: &SVector<f64, 9>, i: usize| pressure_margin(a.ps, side[i], v[6 + i]) > 0.0;
             let crossed = |i: usize| u64::from(open(y, i) != open(next, i)) << (6 + i);
             crossed(0) | crossed(1) | crossed(2)
         };
@@ -551,16 +549,12 @@ impl Plant {
         }
     }
 
+    /// Per joint, whether the valve's square-root clamp is active at the current state with the
+    /// held command (Ps − sgn(xv) PL ≤ 0).
     pub fn pressure_saturated(&self) -> [bool; 3] {
-        self.pressure_saturated_at(&self.state)
-    }
-
-    /// [`Plant::pressure_saturated`] at `state` with the held command (a step reports it for
-    /// the state it is about to commit).
-    fn pressure_saturated_at(&self, state: &PlantState) -> [bool; 3] {
         let a = &self.params.actuator;
         core::array::from_fn(|i| {
-            pressure_saturated(a, spool_displacement(a, self.u[i]), state.p_l[i])
+            pressure_saturated(a, spool_displacement(a, self.u[i]), self.state.p_l[i])
         })
     }
 

@@ -26,7 +26,7 @@ use core::fmt;
 
 use nalgebra::Vector3;
 
-use super::actuator::spool_displacement;
+use super::actuator::{open_side, pressure_margin, spool_displacement};
 use super::arm::ArmCoefficients;
 use super::dynamics::Dynamics;
 use super::params::ActuatorParams;
@@ -209,8 +209,7 @@ impl Dynamics {
         let mut theta_sq = 0.0f64;
         for i in 0..3 {
             let xv = spool_displacement(a, u[i]);
-            let side = if xv >= 0.0 { 1.0 } else { -1.0 };
-            let m = a.ps - side * x.p_l[i];
+            let m = pressure_margin(a.ps, open_side(xv), x.p_l[i]);
             if m < margin {
                 (joint, margin) = (i, m);
             }
