@@ -6,47 +6,9 @@ use std::hint::black_box;
 
 mod common;
 
-use common::{copy, initialized, vrs};
+use common::{copy, vrs, Loop};
 use criterion::{criterion_group, criterion_main, Criterion};
-use hydro_pismc::fmi::Instance;
-use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
-
-struct Loop {
-    plant: Instance<HydraulicManipulator>,
-    ctrl: Instance<PismcController>,
-    x_out: Vec<u32>,
-    x_in: Vec<u32>,
-    u_out: Vec<u32>,
-    u_in: Vec<u32>,
-}
-
-impl Loop {
-    fn new(payload: f64) -> Self {
-        type P = HydraulicManipulator;
-        type C = PismcController;
-        let x = ["theta_m", "omega_m", "alpha_m"];
-        Loop {
-            plant: initialized::<P>(&[("payload", payload)]),
-            ctrl: initialized::<C>(&[]),
-            x_out: vrs::<P>(&x),
-            x_in: vrs::<C>(&x),
-            u_out: vrs::<C>(&["u"]),
-            u_in: vrs::<P>(&["u"]),
-        }
-    }
-
-    fn step(&mut self, k: usize, h: f64) {
-        let t = k as f64 * h;
-        let mut x = [0.0; 9];
-        let mut u = [0.0; 3];
-        self.plant.get_reals(&self.x_out, &mut x).unwrap();
-        self.ctrl.set_reals(&self.x_in, &x).unwrap();
-        self.ctrl.do_step(t, h).unwrap();
-        self.ctrl.get_reals(&self.u_out, &mut u).unwrap();
-        self.plant.set_reals(&self.u_in, &u).unwrap();
-        self.plant.do_step(t, h).unwrap();
-    }
-}
+use hydro_pismc::fmus::HydraulicManipulator;
 
 fn bench(c: &mut Criterion) {
     let h = 1e-4;

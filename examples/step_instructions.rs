@@ -1,12 +1,11 @@
 //! The closed loop of MODEL.md §8 (10 kg, continuous law, h = 1e-4) for N steps (argv[1]),
-//! through the FMI layer as benches/fmu.rs drives it, for instruction counts under callgrind
-//! (`hydro-pismc instructions`): the plant's and the controller's doStep sit behind
-//! non-inlined wrappers so that callgrind's inclusive counts attribute them. Two runs of
-//! different N, differenced, cancel start-up and initialization.
+//! through the FMI layer as benches/fmu.rs drives it (the benches' `Loop`), for instruction
+//! counts under callgrind (`hydro-pismc instructions`): the plant's and the controller's doStep
+//! sit behind non-inlined wrappers so that callgrind's inclusive counts attribute them. Two runs
+//! of different N, differenced, cancel start-up and initialization.
 #[path = "../benches/common/mod.rs"]
-#[allow(dead_code)]
 mod common;
-use common::{initialized, vrs};
+use common::{vrs, Loop};
 use hydro_pismc::fmi::Instance;
 use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
 use std::hint::black_box;
@@ -22,26 +21,12 @@ fn controller_do_step(c: &mut Instance<PismcController>, t: f64, h: f64) {
 
 fn main() {
     let n: usize = std::env::args().nth(1).map_or(1000, |s| s.parse().unwrap());
-    type P = HydraulicManipulator;
-    type C = PismcController;
-    let x = ["theta_m", "omega_m", "alpha_m"];
-    let mut plant = initialized::<P>(&[("payload", 10.0)]);
-    let mut ctrl = initialized::<C>(&[]);
-    let (x_out, x_in) = (vrs::<P>(&x), vrs::<C>(&x));
-    let (u_out, u_in) = (vrs::<C>(&["u"]), vrs::<P>(&["u"]));
-    let h = 1e-4;
+    let mut closed_loop = Loop::new(10.0);
     for k in 0..n {
-        let t = k as f64 * h;
-        let mut xv = [0.0; 9];
-        let mut u = [0.0; 3];
-        plant.get_reals(&x_out, &mut xv).unwrap();
-        ctrl.set_reals(&x_in, &xv).unwrap();
-        controller_do_step(&mut ctrl, t, h);
-        ctrl.get_reals(&u_out, &mut u).unwrap();
-        plant.set_reals(&u_in, &u).unwrap();
-        plant_do_step(&mut plant, t, h);
+        closed_loop.step_with(k, 1e-4, controller_do_step, plant_do_step);
     }
-    let mut xv = [0.0; 9];
-    plant.get_reals(&x_out, &mut xv).unwrap();
-    println!("{:?}", &xv[..3]);
+    let mut theta_m = [0.0; 3];
+    let vr = vrs::<HydraulicManipulator>(&["theta_m"]);
+    closed_loop.plant.get_reals(&vr, &mut theta_m).unwrap();
+    println!("{theta_m:?}");
 }

@@ -51,8 +51,10 @@ def counts(binary: Path, steps: int) -> dict[str, int]:
         if what.startswith("PROGRAM TOTALS"):
             got["closed-loop step"] = n
         for label, fn in WRAPPERS.items():
-            # The wrapper's own entry ("file:step_instructions::fn [binary]"), not a call line.
-            if f"{EXAMPLE}::{fn} [" in what and not what.startswith("=>"):
+            # The wrapper's entries ("file:step_instructions::fn", one per file its inlined code
+            # comes from, the largest being the whole inclusive cost), not a call line.
+            name = what.split(" [", 1)[0]
+            if name.endswith(f":{EXAMPLE}::{fn}") and not what.startswith("=>"):
                 got[label] = max(got.get(label, 0), n)
     missing = {"closed-loop step", *WRAPPERS} - set(got)
     if missing:
