@@ -1,27 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription
-  fmiVersion="2.0"
-  modelName="HydraulicManipulator"
-  guid="{d1eaf542-5e26-b2c3-ff72-bc093b4e4714}"
-  description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u)."
-  author="hydro-pismc"
-  version="0.1.0"
-  copyright="Copyright 2026 hydro-pismc"
-  license="MIT OR Apache-2.0"
-  variableNamingConvention="structured"
-  numberOfEventIndicators="0">
-  <CoSimulation
-    modelIdentifier="HydraulicManipulator"
-    needsExecutionTool="false"
-    canHandleVariableCommunicationStepSize="true"
-    canInterpolateInputs="false"
-    maxOutputDerivativeOrder="0"
-    canRunAsynchronuously="false"
-    canBeInstantiatedOnlyOncePerProcess="false"
-    canNotUseMemoryManagementFunctions="true"
-    canGetAndSetFMUstate="true"
-    canSerializeFMUstate="true"
-    providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicManipulator" guid="{25ea552a-2edd-0f2b-2814-fefeb95112bd}" description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u)." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="HydraulicManipulator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
       <BaseUnit kg="1" m="2" s="-3" A="-1"/>
@@ -39,7 +18,7 @@
     </Unit>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
-      <DisplayUnit name="bar" factor="1e-05"/>
+      <DisplayUnit name="bar" factor="1e-5"/>
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
@@ -94,7 +73,7 @@
     <Category name="logEvents" description="Physical events: limit excursions entered and left, pressure saturation"/>
     <Category name="logCalls" description="Every FMI call with its arguments"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="1e-4"/>
+  <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="u[1]" valueReference="1" causality="input" variability="continuous" description="Servo-valve command of joint 1 (clamped to +-u_max inside)">
       <Real unit="V" start="0.0"/>
@@ -180,91 +159,91 @@
     <ScalarVariable name="theta0[3]" valueReference="103" causality="parameter" variability="fixed" initial="exact" description="Initial link angle of joint 3; the arm starts at rest in equilibrium">
       <Real unit="rad" displayUnit="deg" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="m2" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="Upper-arm mass m2 (>= 0)">
+    <ScalarVariable name="m2" valueReference="110" causality="parameter" variability="fixed" initial="exact" description="Upper-arm mass m2 (&gt;= 0)">
       <Real unit="kg" min="0.0" start="17.4"/>
     </ScalarVariable>
-    <ScalarVariable name="m3" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="Forearm mass m3 (>= 0)">
+    <ScalarVariable name="m3" valueReference="111" causality="parameter" variability="fixed" initial="exact" description="Forearm mass m3 (&gt;= 0)">
       <Real unit="kg" min="0.0" start="4.8"/>
     </ScalarVariable>
-    <ScalarVariable name="l2" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="Shoulder-to-elbow length l2 (>= 0)">
+    <ScalarVariable name="l2" valueReference="112" causality="parameter" variability="fixed" initial="exact" description="Shoulder-to-elbow length l2 (&gt;= 0)">
       <Real unit="m" min="0.0" start="0.4318"/>
     </ScalarVariable>
-    <ScalarVariable name="l3" valueReference="113" causality="parameter" variability="fixed" initial="exact" description="Elbow-to-wrist length l3 (>= 0)">
+    <ScalarVariable name="l3" valueReference="113" causality="parameter" variability="fixed" initial="exact" description="Elbow-to-wrist length l3 (&gt;= 0)">
       <Real unit="m" min="0.0" start="0.4331"/>
     </ScalarVariable>
-    <ScalarVariable name="lc2" valueReference="114" causality="parameter" variability="fixed" initial="exact" description="Upper-arm COM distance from the shoulder lc2 (>= 0)">
+    <ScalarVariable name="lc2" valueReference="114" causality="parameter" variability="fixed" initial="exact" description="Upper-arm COM distance from the shoulder lc2 (&gt;= 0)">
       <Real unit="m" min="0.0" start="0.068"/>
     </ScalarVariable>
-    <ScalarVariable name="lc3" valueReference="115" causality="parameter" variability="fixed" initial="exact" description="Forearm COM distance from the elbow lc3 (>= 0)">
+    <ScalarVariable name="lc3" valueReference="115" causality="parameter" variability="fixed" initial="exact" description="Forearm COM distance from the elbow lc3 (&gt;= 0)">
       <Real unit="m" min="0.0" start="0.07"/>
     </ScalarVariable>
-    <ScalarVariable name="I1" valueReference="116" causality="parameter" variability="fixed" initial="exact" description="Link 1 inertia about the waist axis I1 (>= 0)">
+    <ScalarVariable name="I1" valueReference="116" causality="parameter" variability="fixed" initial="exact" description="Link 1 inertia about the waist axis I1 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.35"/>
     </ScalarVariable>
-    <ScalarVariable name="Ia2" valueReference="117" causality="parameter" variability="fixed" initial="exact" description="Link 2 COM inertia along the link Ia2 (>= 0)">
+    <ScalarVariable name="Ia2" valueReference="117" causality="parameter" variability="fixed" initial="exact" description="Link 2 COM inertia along the link Ia2 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.13"/>
     </ScalarVariable>
-    <ScalarVariable name="In2" valueReference="118" causality="parameter" variability="fixed" initial="exact" description="Link 2 COM inertia, in-plane normal In2 (>= 0)">
+    <ScalarVariable name="In2" valueReference="118" causality="parameter" variability="fixed" initial="exact" description="Link 2 COM inertia, in-plane normal In2 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.524"/>
     </ScalarVariable>
-    <ScalarVariable name="Ij2" valueReference="119" causality="parameter" variability="fixed" initial="exact" description="Link 2 COM inertia about the joint axis Ij2 (>= 0)">
+    <ScalarVariable name="Ij2" valueReference="119" causality="parameter" variability="fixed" initial="exact" description="Link 2 COM inertia about the joint axis Ij2 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.539"/>
     </ScalarVariable>
-    <ScalarVariable name="Ia3" valueReference="120" causality="parameter" variability="fixed" initial="exact" description="Link 3 COM inertia along the link Ia3 (>= 0)">
+    <ScalarVariable name="Ia3" valueReference="120" causality="parameter" variability="fixed" initial="exact" description="Link 3 COM inertia along the link Ia3 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.0125"/>
     </ScalarVariable>
-    <ScalarVariable name="In3" valueReference="121" causality="parameter" variability="fixed" initial="exact" description="Link 3 COM inertia, in-plane normal In3 (>= 0)">
+    <ScalarVariable name="In3" valueReference="121" causality="parameter" variability="fixed" initial="exact" description="Link 3 COM inertia, in-plane normal In3 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.066"/>
     </ScalarVariable>
-    <ScalarVariable name="Ij3" valueReference="122" causality="parameter" variability="fixed" initial="exact" description="Link 3 COM inertia about the joint axis Ij3 (>= 0)">
+    <ScalarVariable name="Ij3" valueReference="122" causality="parameter" variability="fixed" initial="exact" description="Link 3 COM inertia about the joint axis Ij3 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.066"/>
     </ScalarVariable>
-    <ScalarVariable name="g0" valueReference="123" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration g0 (>= 0)">
+    <ScalarVariable name="g0" valueReference="123" causality="parameter" variability="fixed" initial="exact" description="Gravitational acceleration g0 (&gt;= 0)">
       <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
-    <ScalarVariable name="beta_e" valueReference="124" causality="parameter" variability="fixed" initial="exact" description="Effective bulk modulus of the oil beta_e (> 0)">
+    <ScalarVariable name="beta_e" valueReference="124" causality="parameter" variability="fixed" initial="exact" description="Effective bulk modulus of the oil beta_e (&gt; 0)">
       <Real unit="Pa" start="690000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Vt" valueReference="125" causality="parameter" variability="fixed" initial="exact" description="Total compressed volume Vt (> 0)">
-      <Real unit="m3" start="5e-05"/>
+    <ScalarVariable name="Vt" valueReference="125" causality="parameter" variability="fixed" initial="exact" description="Total compressed volume Vt (&gt; 0)">
+      <Real unit="m3" start="5e-5"/>
     </ScalarVariable>
-    <ScalarVariable name="Kt" valueReference="126" causality="parameter" variability="fixed" initial="exact" description="Total leakage coefficient Kt (>= 0)">
+    <ScalarVariable name="Kt" valueReference="126" causality="parameter" variability="fixed" initial="exact" description="Total leakage coefficient Kt (&gt;= 0)">
       <Real unit="m3/(s.Pa)" min="0.0" start="1e-12"/>
     </ScalarVariable>
-    <ScalarVariable name="Dm" valueReference="127" causality="parameter" variability="fixed" initial="exact" description="Motor displacement Dm (> 0)">
-      <Real unit="m3/rad" start="1.6e-06"/>
+    <ScalarVariable name="Dm" valueReference="127" causality="parameter" variability="fixed" initial="exact" description="Motor displacement Dm (&gt; 0)">
+      <Real unit="m3/rad" start="1.6e-6"/>
     </ScalarVariable>
-    <ScalarVariable name="Jm" valueReference="128" causality="parameter" variability="fixed" initial="exact" description="Motor + gear inertia, motor side Jm (> 0)">
+    <ScalarVariable name="Jm" valueReference="128" causality="parameter" variability="fixed" initial="exact" description="Motor + gear inertia, motor side Jm (&gt; 0)">
       <Real unit="kg.m2" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="Bm" valueReference="129" causality="parameter" variability="fixed" initial="exact" description="Viscous damping, motor side Bm (>= 0)">
+    <ScalarVariable name="Bm" valueReference="129" causality="parameter" variability="fixed" initial="exact" description="Viscous damping, motor side Bm (&gt;= 0)">
       <Real unit="N.m.s/rad" min="0.0" start="0.003"/>
     </ScalarVariable>
-    <ScalarVariable name="G" valueReference="130" causality="parameter" variability="fixed" initial="exact" description="Torsional spring G (>= 0)">
+    <ScalarVariable name="G" valueReference="130" causality="parameter" variability="fixed" initial="exact" description="Torsional spring G (&gt;= 0)">
       <Real unit="N.m/rad" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Gn" valueReference="131" causality="parameter" variability="fixed" initial="exact" description="Cubic torsional spring Gn (>= 0)">
+    <ScalarVariable name="Gn" valueReference="131" causality="parameter" variability="fixed" initial="exact" description="Cubic torsional spring Gn (&gt;= 0)">
       <Real unit="N.m/rad3" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="ng" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="Inverse gear ratio ng (theta = ng theta_m) (> 0)">
+    <ScalarVariable name="ng" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="Inverse gear ratio ng (theta = ng theta_m) (&gt; 0)">
       <Real unit="1" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="Cd" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="Valve discharge coefficient Cd (> 0)">
+    <ScalarVariable name="Cd" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="Valve discharge coefficient Cd (&gt; 0)">
       <Real unit="1" start="0.61"/>
     </ScalarVariable>
-    <ScalarVariable name="w" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="Valve area gradient w (> 0)">
+    <ScalarVariable name="w" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="Valve area gradient w (&gt; 0)">
       <Real unit="m" start="0.0024"/>
     </ScalarVariable>
-    <ScalarVariable name="rho" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="Oil density rho (> 0)">
+    <ScalarVariable name="rho" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="Oil density rho (&gt; 0)">
       <Real unit="kg/m3" start="870.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Ps" valueReference="136" causality="parameter" variability="fixed" initial="exact" description="Supply pressure Ps (> 0)">
+    <ScalarVariable name="Ps" valueReference="136" causality="parameter" variability="fixed" initial="exact" description="Supply pressure Ps (&gt; 0)">
       <Real unit="Pa" start="21000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Kv" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="Spool displacement per volt Kv (> 0)">
-      <Real unit="m/V" start="5e-05"/>
+    <ScalarVariable name="Kv" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="Spool displacement per volt Kv (&gt; 0)">
+      <Real unit="m/V" start="5e-5"/>
     </ScalarVariable>
-    <ScalarVariable name="u_max" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="Valve command limit u_max (> 0)">
+    <ScalarVariable name="u_max" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="Valve command limit u_max (&gt; 0)">
       <Real unit="V" start="10.0"/>
     </ScalarVariable>
     <ScalarVariable name="integrator.max_step" valueReference="150" causality="parameter" variability="fixed" initial="exact" description="Largest classical-RK4 sub-step; each doStep starts from ceil(h/max_step) equal sub-steps, refined where a stiffness bound or the embedded error estimate (fmi2SetupExperiment tolerance, default 1e-6) requires, and lands exactly on t+h">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PassThroughController" guid="{7aa3961b-6edf-7cc8-8907-74b813fd85b0}" description="Benchmark floor: a trivial pass-through with the PismcController's inputs, outputs and the law and u_max parameters (same names, value references and types). doStep copies the inputs theta_m[i], omega_m[i], alpha_m[i] into u[i], sigma[i], theta_d[i] and theta_m[i] into e[i]. It does no control: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PassThroughController" guid="{d9030c2d-2a1c-22be-1244-58a84c452e68}" description="Benchmark floor: a trivial pass-through with the PismcController's inputs, outputs and the law and u_max parameters (same names, value references and types). doStep copies the inputs theta_m[i], omega_m[i], alpha_m[i] into u[i], sigma[i], theta_d[i] and theta_m[i] into e[i]. It does no control: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PassThroughController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -20,6 +20,15 @@
       <BaseUnit rad="1" s="-3"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Law" description="Control law">
+      <Enumeration>
+        <Item name="pismc_continuous" value="1" description="PISMC with the continuous switching function (25)"/>
+        <Item name="pismc_sign" value="2" description="PISMC with the sign function"/>
+        <Item name="ijc" value="3" description="The Independent Joint Control baseline, eq. 26"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: always reported"/>
     <Category name="logStatusWarning" description="Warnings (the pass-through issues none)"/>
@@ -27,7 +36,7 @@
     <Category name="logEvents" description="Events (the pass-through issues none)"/>
     <Category name="logCalls" description="Every FMI call"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="1e-4"/>
+  <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="theta_m[1]" valueReference="1" causality="input" variability="continuous" description="Motor angle theta_m (plant output), joint 1; sampled at the start of each doStep">
       <Real unit="rad" start="0.0"/>
@@ -129,7 +138,7 @@
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <ScalarVariable name="law" valueReference="301" causality="parameter" variability="fixed" initial="exact" description="Control law (accepted and ignored: the pass-through does no control)">
-      <Integer min="1" max="3" start="1"/>
+      <Enumeration declaredType="Law" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="u_max" valueReference="158" causality="parameter" variability="fixed" initial="exact" description="Valve command limit u_max (read by the master; unused)">
       <Real unit="V" start="10.0"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PassThroughPlant" guid="{7099f00e-e86b-a2a5-ca47-df81597452bd}" description="Benchmark floor: a trivial pass-through with the HydraulicManipulator's inputs, outputs and payload parameter (same names, value references and types). doStep copies the held inputs u[i] into every Real output of joint i; the Boolean outputs stay false. It does no physics: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PassThroughPlant" guid="{613253fe-3f55-54ed-93cc-b64ec7d4f40b}" description="Benchmark floor: a trivial pass-through with the HydraulicManipulator's inputs, outputs and payload parameter (same names, value references and types). doStep copies the held inputs u[i] into every Real output of joint i; the Boolean outputs stay false. It does no physics: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PassThroughPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -18,7 +18,7 @@
     </Unit>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
-      <DisplayUnit name="bar" factor="1e-05"/>
+      <DisplayUnit name="bar" factor="1e-5"/>
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
@@ -34,7 +34,7 @@
     <Category name="logEvents" description="Events (the pass-through issues none)"/>
     <Category name="logCalls" description="Every FMI call with its arguments"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="1e-4"/>
+  <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="u[1]" valueReference="1" causality="input" variability="continuous" description="Servo-valve command of joint 1 (clamped to +-u_max inside)">
       <Real unit="V" start="0.0"/>

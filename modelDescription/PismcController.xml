@@ -1,27 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription
-  fmiVersion="2.0"
-  modelName="PismcController"
-  guid="{93aa6f73-c42a-8f8b-b425-d11461c2f76e}"
-  description="Proportional-Integral Sliding Mode Control of the hydraulic 3-DOF arm with the chattering-free continuous switching function, and the Independent Joint Control baseline. Sampled-data: each doStep(t_k, h) samples the inputs at t_k, computes u_k and holds it over [t_k, t_k+h]; outputs do not depend directly on inputs. Couple controller first, then plant (Gauss-Seidel): set the controller's inputs from the plant's outputs at t_k, step the controller, pass u to the plant, step the plant. A Jacobi master adds one sample of delay."
-  author="hydro-pismc"
-  version="0.1.0"
-  copyright="Copyright 2026 hydro-pismc"
-  license="MIT OR Apache-2.0"
-  variableNamingConvention="structured"
-  numberOfEventIndicators="0">
-  <CoSimulation
-    modelIdentifier="PismcController"
-    needsExecutionTool="false"
-    canHandleVariableCommunicationStepSize="true"
-    canInterpolateInputs="false"
-    maxOutputDerivativeOrder="0"
-    canRunAsynchronuously="false"
-    canBeInstantiatedOnlyOncePerProcess="false"
-    canNotUseMemoryManagementFunctions="true"
-    canGetAndSetFMUstate="true"
-    canSerializeFMUstate="true"
-    providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="PismcController" guid="{5957477c-c3d6-9f44-0759-83a61874468e}" description="Proportional-Integral Sliding Mode Control of the hydraulic 3-DOF arm with the chattering-free continuous switching function, and the Independent Joint Control baseline. Sampled-data: each doStep(t_k, h) samples the inputs at t_k, computes u_k and holds it over [t_k, t_k+h]; outputs do not depend directly on inputs. Couple controller first, then plant (Gauss-Seidel): set the controller's inputs from the plant's outputs at t_k, step the controller, pass u to the plant, step the plant. A Jacobi master adds one sample of delay." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="PismcController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
       <BaseUnit kg="1" m="2" s="-3" A="-1"/>
@@ -39,10 +18,7 @@
     </Unit>
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
-      <DisplayUnit name="bar" factor="1e-05"/>
-    </Unit>
-    <Unit name="N.m">
-      <BaseUnit kg="1" m="2" s="-2"/>
+      <DisplayUnit name="bar" factor="1e-5"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -96,6 +72,15 @@
       <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Law" description="Control law">
+      <Enumeration>
+        <Item name="pismc_continuous" value="1" description="PISMC with the continuous switching function (25)"/>
+        <Item name="pismc_sign" value="2" description="PISMC with the sign function"/>
+        <Item name="ijc" value="3" description="The Independent Joint Control baseline, eq. 26"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusError" description="Errors: always reported"/>
     <Category name="logStatusWarning" description="Warnings: gamma below the certificate's bounds, command at the valve limit"/>
@@ -103,7 +88,7 @@
     <Category name="logEvents" description="Design results at initialization"/>
     <Category name="logCalls" description="Every FMI call"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="1e-4"/>
+  <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="0.0001"/>
   <ModelVariables>
     <ScalarVariable name="theta_m[1]" valueReference="1" causality="input" variability="continuous" description="Motor angle theta_m (plant output), joint 1; sampled at the start of each doStep">
       <Real unit="rad" start="0.0"/>
@@ -205,7 +190,7 @@
       <Real unit="rad" displayUnit="deg"/>
     </ScalarVariable>
     <ScalarVariable name="law" valueReference="301" causality="parameter" variability="fixed" initial="exact" description="Control law: 1 = pismc_continuous (PISMC with the continuous switching function (25)), 2 = pismc_sign (PISMC with the sign function), 3 = ijc (the Independent Joint Control baseline, eq. 26)">
-      <Integer min="1" max="3" start="1"/>
+      <Enumeration declaredType="Law" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="clip_per_component" valueReference="401" causality="parameter" variability="fixed" initial="exact" description="Clip each command component alone instead of the direction-preserving limit (shows the failure of MODEL.md 7.2)">
       <Boolean start="false"/>
@@ -231,13 +216,13 @@
     <ScalarVariable name="gamma_margin" valueReference="103" causality="parameter" variability="fixed" initial="exact" description="Factor over the certificate's gamma bounds">
       <Real unit="1" min="0.0" start="1.1"/>
     </ScalarVariable>
-    <ScalarVariable name="delta0[1]" valueReference="104" causality="parameter" variability="tunable" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 1 (> 0)">
+    <ScalarVariable name="delta0[1]" valueReference="104" causality="parameter" variability="tunable" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 1 (&gt; 0)">
       <Real unit="V" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="delta0[2]" valueReference="105" causality="parameter" variability="tunable" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 2 (> 0)">
+    <ScalarVariable name="delta0[2]" valueReference="105" causality="parameter" variability="tunable" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 2 (&gt; 0)">
       <Real unit="V" start="2.0"/>
     </ScalarVariable>
-    <ScalarVariable name="delta0[3]" valueReference="106" causality="parameter" variability="tunable" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 3 (> 0)">
+    <ScalarVariable name="delta0[3]" valueReference="106" causality="parameter" variability="tunable" initial="exact" description="Boundary-layer width delta0 of the continuous law, joint 3 (&gt; 0)">
       <Real unit="V" start="2.0"/>
     </ScalarVariable>
     <ScalarVariable name="delta1[1]" valueReference="107" causality="parameter" variability="tunable" initial="exact" description="Error-dependent boundary-layer term delta1 of the continuous law, joint 1">
@@ -291,97 +276,97 @@
     <ScalarVariable name="theta_goal[3]" valueReference="124" causality="parameter" variability="fixed" initial="exact" description="Goal of the built-in move, joint 3">
       <Real unit="rad" displayUnit="deg" start="0.7853981633974483"/>
     </ScalarVariable>
-    <ScalarVariable name="move_time" valueReference="125" causality="parameter" variability="fixed" initial="exact" description="Duration T of the built-in septic move (> 0)">
+    <ScalarVariable name="move_time" valueReference="125" causality="parameter" variability="fixed" initial="exact" description="Duration T of the built-in septic move (&gt; 0)">
       <Real unit="s" start="2.0"/>
     </ScalarVariable>
     <ScalarVariable name="ijc_payload" valueReference="126" causality="parameter" variability="fixed" initial="exact" description="Payload at which IJC lumps the link inertia into J_eff">
       <Real unit="kg" min="0.0" start="5.0"/>
     </ScalarVariable>
-    <ScalarVariable name="m2" valueReference="130" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Upper-arm mass m2 (>= 0)">
+    <ScalarVariable name="m2" valueReference="130" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Upper-arm mass m2 (&gt;= 0)">
       <Real unit="kg" min="0.0" start="17.4"/>
     </ScalarVariable>
-    <ScalarVariable name="m3" valueReference="131" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Forearm mass m3 (>= 0)">
+    <ScalarVariable name="m3" valueReference="131" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Forearm mass m3 (&gt;= 0)">
       <Real unit="kg" min="0.0" start="4.8"/>
     </ScalarVariable>
-    <ScalarVariable name="l2" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Shoulder-to-elbow length l2 (>= 0)">
+    <ScalarVariable name="l2" valueReference="132" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Shoulder-to-elbow length l2 (&gt;= 0)">
       <Real unit="m" min="0.0" start="0.4318"/>
     </ScalarVariable>
-    <ScalarVariable name="l3" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Elbow-to-wrist length l3 (>= 0)">
+    <ScalarVariable name="l3" valueReference="133" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Elbow-to-wrist length l3 (&gt;= 0)">
       <Real unit="m" min="0.0" start="0.4331"/>
     </ScalarVariable>
-    <ScalarVariable name="lc2" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Upper-arm COM distance from the shoulder lc2 (>= 0)">
+    <ScalarVariable name="lc2" valueReference="134" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Upper-arm COM distance from the shoulder lc2 (&gt;= 0)">
       <Real unit="m" min="0.0" start="0.068"/>
     </ScalarVariable>
-    <ScalarVariable name="lc3" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Forearm COM distance from the elbow lc3 (>= 0)">
+    <ScalarVariable name="lc3" valueReference="135" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Forearm COM distance from the elbow lc3 (&gt;= 0)">
       <Real unit="m" min="0.0" start="0.07"/>
     </ScalarVariable>
-    <ScalarVariable name="I1" valueReference="136" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 1 inertia about the waist axis I1 (>= 0)">
+    <ScalarVariable name="I1" valueReference="136" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 1 inertia about the waist axis I1 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.35"/>
     </ScalarVariable>
-    <ScalarVariable name="Ia2" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 2 COM inertia along the link Ia2 (>= 0)">
+    <ScalarVariable name="Ia2" valueReference="137" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 2 COM inertia along the link Ia2 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.13"/>
     </ScalarVariable>
-    <ScalarVariable name="In2" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 2 COM inertia, in-plane normal In2 (>= 0)">
+    <ScalarVariable name="In2" valueReference="138" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 2 COM inertia, in-plane normal In2 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.524"/>
     </ScalarVariable>
-    <ScalarVariable name="Ij2" valueReference="139" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 2 COM inertia about the joint axis Ij2 (>= 0)">
+    <ScalarVariable name="Ij2" valueReference="139" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 2 COM inertia about the joint axis Ij2 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.539"/>
     </ScalarVariable>
-    <ScalarVariable name="Ia3" valueReference="140" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 3 COM inertia along the link Ia3 (>= 0)">
+    <ScalarVariable name="Ia3" valueReference="140" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 3 COM inertia along the link Ia3 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.0125"/>
     </ScalarVariable>
-    <ScalarVariable name="In3" valueReference="141" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 3 COM inertia, in-plane normal In3 (>= 0)">
+    <ScalarVariable name="In3" valueReference="141" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 3 COM inertia, in-plane normal In3 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.066"/>
     </ScalarVariable>
-    <ScalarVariable name="Ij3" valueReference="142" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 3 COM inertia about the joint axis Ij3 (>= 0)">
+    <ScalarVariable name="Ij3" valueReference="142" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Link 3 COM inertia about the joint axis Ij3 (&gt;= 0)">
       <Real unit="kg.m2" min="0.0" start="0.066"/>
     </ScalarVariable>
-    <ScalarVariable name="g0" valueReference="143" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Gravitational acceleration g0 (>= 0)">
+    <ScalarVariable name="g0" valueReference="143" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Gravitational acceleration g0 (&gt;= 0)">
       <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
-    <ScalarVariable name="beta_e" valueReference="144" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Effective bulk modulus of the oil beta_e (> 0)">
+    <ScalarVariable name="beta_e" valueReference="144" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Effective bulk modulus of the oil beta_e (&gt; 0)">
       <Real unit="Pa" start="690000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Vt" valueReference="145" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Total compressed volume Vt (> 0)">
-      <Real unit="m3" start="5e-05"/>
+    <ScalarVariable name="Vt" valueReference="145" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Total compressed volume Vt (&gt; 0)">
+      <Real unit="m3" start="5e-5"/>
     </ScalarVariable>
-    <ScalarVariable name="Kt" valueReference="146" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Total leakage coefficient Kt (>= 0)">
+    <ScalarVariable name="Kt" valueReference="146" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Total leakage coefficient Kt (&gt;= 0)">
       <Real unit="m3/(s.Pa)" min="0.0" start="1e-12"/>
     </ScalarVariable>
-    <ScalarVariable name="Dm" valueReference="147" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Motor displacement Dm (> 0)">
-      <Real unit="m3/rad" start="1.6e-06"/>
+    <ScalarVariable name="Dm" valueReference="147" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Motor displacement Dm (&gt; 0)">
+      <Real unit="m3/rad" start="1.6e-6"/>
     </ScalarVariable>
-    <ScalarVariable name="Jm" valueReference="148" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Motor + gear inertia, motor side Jm (> 0)">
+    <ScalarVariable name="Jm" valueReference="148" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Motor + gear inertia, motor side Jm (&gt; 0)">
       <Real unit="kg.m2" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="Bm" valueReference="149" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Viscous damping, motor side Bm (>= 0)">
+    <ScalarVariable name="Bm" valueReference="149" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Viscous damping, motor side Bm (&gt;= 0)">
       <Real unit="N.m.s/rad" min="0.0" start="0.003"/>
     </ScalarVariable>
-    <ScalarVariable name="G" valueReference="150" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Torsional spring G (>= 0)">
+    <ScalarVariable name="G" valueReference="150" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Torsional spring G (&gt;= 0)">
       <Real unit="N.m/rad" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Gn" valueReference="151" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Cubic torsional spring Gn (>= 0)">
+    <ScalarVariable name="Gn" valueReference="151" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Cubic torsional spring Gn (&gt;= 0)">
       <Real unit="N.m/rad3" min="0.0" start="0.0"/>
     </ScalarVariable>
-    <ScalarVariable name="ng" valueReference="152" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Inverse gear ratio ng (theta = ng theta_m) (> 0)">
+    <ScalarVariable name="ng" valueReference="152" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Inverse gear ratio ng (theta = ng theta_m) (&gt; 0)">
       <Real unit="1" start="0.1"/>
     </ScalarVariable>
-    <ScalarVariable name="Cd" valueReference="153" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Valve discharge coefficient Cd (> 0)">
+    <ScalarVariable name="Cd" valueReference="153" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Valve discharge coefficient Cd (&gt; 0)">
       <Real unit="1" start="0.61"/>
     </ScalarVariable>
-    <ScalarVariable name="w" valueReference="154" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Valve area gradient w (> 0)">
+    <ScalarVariable name="w" valueReference="154" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Valve area gradient w (&gt; 0)">
       <Real unit="m" start="0.0024"/>
     </ScalarVariable>
-    <ScalarVariable name="rho" valueReference="155" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Oil density rho (> 0)">
+    <ScalarVariable name="rho" valueReference="155" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Oil density rho (&gt; 0)">
       <Real unit="kg/m3" start="870.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Ps" valueReference="156" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Supply pressure Ps (> 0)">
+    <ScalarVariable name="Ps" valueReference="156" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Supply pressure Ps (&gt; 0)">
       <Real unit="Pa" start="21000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="Kv" valueReference="157" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Spool displacement per volt Kv (> 0)">
-      <Real unit="m/V" start="5e-05"/>
+    <ScalarVariable name="Kv" valueReference="157" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Spool displacement per volt Kv (&gt; 0)">
+      <Real unit="m/V" start="5e-5"/>
     </ScalarVariable>
-    <ScalarVariable name="u_max" valueReference="158" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Valve command limit u_max (> 0)">
+    <ScalarVariable name="u_max" valueReference="158" causality="parameter" variability="fixed" initial="exact" description="Controller's model: Valve command limit u_max (&gt; 0)">
       <Real unit="V" start="10.0"/>
     </ScalarVariable>
     <ScalarVariable name="alpha" valueReference="200" causality="calculatedParameter" variability="fixed" description="Certificate alpha = max ||B+ (A - Abar)|| over the sampled payloads, poses and load pressures">
@@ -434,27 +419,27 @@
       <Unknown index="33" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="94"/>
-      <Unknown index="95"/>
-      <Unknown index="96"/>
-      <Unknown index="97"/>
-      <Unknown index="98"/>
-      <Unknown index="99"/>
-      <Unknown index="100"/>
-      <Unknown index="101"/>
-      <Unknown index="102"/>
+      <Unknown index="22" dependencies=""/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
+      <Unknown index="30" dependencies=""/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="94" dependencies=""/>
+      <Unknown index="95" dependencies=""/>
+      <Unknown index="96" dependencies=""/>
+      <Unknown index="97" dependencies=""/>
+      <Unknown index="98" dependencies=""/>
+      <Unknown index="99" dependencies=""/>
+      <Unknown index="100" dependencies=""/>
+      <Unknown index="101" dependencies=""/>
+      <Unknown index="102" dependencies=""/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -2,7 +2,7 @@
 //! controller's external-reference inputs against the built-in move.
 
 use hydro_pismc::control::SepticMove;
-use hydro_pismc::fmi::{FmuModel, Instance, Logger};
+use hydro_pismc::fmi::{FmuVariables, Instance, Logger};
 use hydro_pismc::fmus::PismcController;
 
 #[test]

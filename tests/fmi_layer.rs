@@ -7,7 +7,7 @@ use common::vr_of;
 use hydro_pismc::fmi::fmu_state::{Snapshot, FORMAT_VERSION};
 use hydro_pismc::fmi::state_machine::FmiState;
 use hydro_pismc::fmi::variables::ValueType;
-use hydro_pismc::fmi::{FmuModel, Instance, Logger};
+use hydro_pismc::fmi::{FmuModel, FmuVariables, Instance, Logger};
 use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
 
 type P = HydraulicManipulator;

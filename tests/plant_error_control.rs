@@ -8,7 +8,8 @@
 
 use hydro_pismc::plant::stiffness::StiffTerm;
 use hydro_pismc::plant::{
-    derivatives, substep_budget, Dynamics, Plant, PlantError, PlantParams, PlantState, StepControl,
+    derivatives, substep_budget, ActuatorParams, Dynamics, Plant, PlantError, PlantParams,
+    PlantState, StepControl,
 };
 use nalgebra::{SMatrix, SVector, Vector3};
 
@@ -74,9 +75,9 @@ fn accurate_by_default(params: PlantParams) {
     assert!(d <= 1e-6, "deviation {d:e}");
 }
 
-fn with(name: &str, value: f64) -> PlantParams {
+fn with(change: impl FnOnce(&mut ActuatorParams)) -> PlantParams {
     let mut p = PlantParams::default();
-    *p.slot_mut(name).unwrap() = value;
+    change(&mut p.actuator);
     p
 }
 
@@ -89,20 +90,20 @@ fn defaults_meet_1e_6_on_the_square_wave() {
 // Fixed-step: non-finite after 8 fmi2OK steps (the viscous pole Bm/Jm = 1e5 /s).
 #[test]
 fn heavy_damping_meets_1e_6() {
-    accurate_by_default(with("Bm", 100.0));
+    accurate_by_default(with(|a| a.bm = 100.0));
 }
 
 // Fixed-step: non-finite after 9 steps (the leakage pole 4 βe Kt / Vt = 5.5e4 /s).
 #[test]
 fn heavy_leakage_meets_1e_6() {
-    accurate_by_default(with("Kt", 1e-9));
+    accurate_by_default(with(|a| a.kt = 1e-9));
 }
 
 #[test]
 fn a_plant_too_stiff_for_the_work_bound_is_declined_naming_the_valve() {
     // Ps = 1 Pa: the load pressure sits within a fraction of a pascal of the supply, where the
     // valve's square root makes the pressure pole unbounded.
-    let params = with("Ps", 1.0);
+    let params = with(|a| a.ps = 1.0);
     match run(params, StepControl::new(1e-4, None)) {
         Err(e @ PlantError::TooMuchWork { stiffest, .. }) => {
             assert!(e.is_declined());
@@ -173,11 +174,11 @@ fn the_stiffness_bound_bounds_the_jacobian_eigenvalues() {
     let d = f64::to_radians;
     let cases = [
         (PlantParams::default(), Vector3::zeros()),
-        (with("G", 1e6), Vector3::new(0.1, -0.5, 0.4)),
-        (with("Bm", 100.0), Vector3::new(0.0, d(-90.0), d(45.0))),
-        (with("Vt", 1e-7), Vector3::new(0.3, -1.0, 1.0)),
-        (with("beta_e", 1e12), Vector3::zeros()),
-        (with("Kt", 1e-9), Vector3::new(0.0, d(-45.0), 0.0)),
+        (with(|a| a.g_spring = 1e6), Vector3::new(0.1, -0.5, 0.4)),
+        (with(|a| a.bm = 100.0), Vector3::new(0.0, d(-90.0), d(45.0))),
+        (with(|a| a.vt = 1e-7), Vector3::new(0.3, -1.0, 1.0)),
+        (with(|a| a.beta_e = 1e12), Vector3::zeros()),
+        (with(|a| a.kt = 1e-9), Vector3::new(0.0, d(-45.0), 0.0)),
     ];
     for (params, theta0) in cases {
         let mut x = Plant::at_rest(params, &theta0).state;

@@ -1,5 +1,6 @@
-//! Variable metadata as build.rs generates it from the XML, and the standard's rules on which
-//! variables may be set in which state (FMI 2.0 §2.2.7, table of `fmi2SetXXX`).
+//! Variable metadata as build.rs generates it from the declarations, the standard's rules on
+//! which variables may be set in which state (FMI 2.0 §2.2.7, table of `fmi2SetXXX`), and the
+//! rules a declaration adds (positivity, an enumeration's items).
 
 use super::state_machine::FmiState;
 
@@ -11,32 +12,7 @@ pub enum ValueType {
     Boolean,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Initial {
-    Exact,
-    Approx,
-    Calculated,
-    None,
-}
+pub use super::declare::{Causality, Initial, Variability};
 
 /// One `ScalarVariable` of the model description.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -120,6 +96,32 @@ impl Variable {
                 self.name, self.min, self.max
             )
         }
+    }
+}
+
+/// The declared rule `positive`: FMI's `min` is inclusive, so a strict `> 0` is checked here.
+#[cold]
+pub fn positive(name: &str, value: f64) -> Result<(), String> {
+    if value > 0.0 {
+        Ok(())
+    } else {
+        Err(format!("{name} = {value} must be > 0"))
+    }
+}
+
+/// A model's field holding an Enumeration variable: a generated enum, or a plain `i32`.
+pub trait EnumerationValue: Sized {
+    fn to_i32(self) -> i32;
+    /// `None` for a value that is not one of the items.
+    fn from_i32(value: i32) -> Option<Self>;
+}
+
+impl EnumerationValue for i32 {
+    fn to_i32(self) -> i32 {
+        self
+    }
+    fn from_i32(value: i32) -> Option<Self> {
+        Some(value)
     }
 }
 

@@ -12,7 +12,6 @@ pub mod arm;
 pub mod dynamics;
 pub mod integrator;
 pub mod linalg;
-pub mod param_names;
 pub mod params;
 pub mod state;
 pub mod stiffness;

@@ -1,6 +1,9 @@
 //! Parameter sets of MODEL.md §1 and §5: the arm, the actuator, the payload and the Table 1 limits.
 //!
-//! Every default is the §5 value; the doc comment of each field names the paper's symbol.
+//! The doc comment of each field names the paper's symbol. The defaults of [`ArmParams`] and
+//! [`ActuatorParams`] are the §5 values as the FMUs declare them (`src/fmus/plant_parameters.rs`,
+//! from which build.rs generates the `Default` impls), so the physics and the model descriptions
+//! share one set of numbers.
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -42,27 +45,6 @@ pub struct ArmParams {
     pub g0: f64,
 }
 
-impl Default for ArmParams {
-    fn default() -> Self {
-        Self {
-            m2: 17.4,
-            m3: 4.8,
-            l2: 0.4318,
-            l3: 0.4331,
-            lc2: 0.068,
-            lc3: 0.070,
-            i1: 0.35,
-            ia2: 0.13,
-            in2: 0.524,
-            ij2: 0.539,
-            ia3: 0.0125,
-            in3: 0.066,
-            ij3: 0.066,
-            g0: 9.81,
-        }
-    }
-}
-
 /// Electrohydraulic actuator parameters, identical for the three joints (MODEL.md §3, §5).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ActuatorParams {
@@ -102,28 +84,6 @@ impl ActuatorParams {
     /// 4βe/Vt, the pressure-rate gain of the continuity equation (Pa per m³ of net inflow).
     pub fn four_beta_over_vt(&self) -> f64 {
         4.0 * self.beta_e / self.vt
-    }
-}
-
-impl Default for ActuatorParams {
-    fn default() -> Self {
-        Self {
-            beta_e: 6.9e8,
-            vt: 5.0e-5,
-            kt: 1.0e-12,
-            dm: 1.6e-6,
-            jm: 1.0e-3,
-            bm: 3.0e-3,
-            g_spring: 0.0,
-            gn: 0.0,
-            ng: 0.1,
-            cd: 0.61,
-            w: 2.4e-3,
-            rho: 870.0,
-            ps: 21e6,
-            kv: 5.0e-5,
-            u_max: 10.0,
-        }
     }
 }
 

@@ -10,7 +10,7 @@
 //! plant receives is computed for the interval it is applied over, at the state predicted for
 //! t_k + h (`PismcController::predicted_state`, derived in docs/PismcController.html).
 
-use super::{parameter, set_parameter};
+use super::Law;
 use crate::control::{
     certify, desired_state_scaled, flow_gain_at, pismc_sample, Certificate, IjcDesign, JerkModel,
     Limit, PismcDesign, PismcTuning, Reference, SepticMove, State9, Switching,
@@ -21,34 +21,11 @@ use crate::plant::{mass_matrix, PlantParams};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-/// Generated from `modelDescription/PismcController.xml` by build.rs.
-#[allow(clippy::all)]
-pub mod vars {
-    include!(concat!(env!("OUT_DIR"), "/PismcController_variables.rs"));
-}
-use vars::{Boolean, Integer, Io, Outputs, Real};
+pub mod interface;
 
-const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::GAMMA_LEN == 3);
-const _: () = assert!(vars::POLES_LEN == 3 && vars::JERKREF_LEN == 3 && vars::E_LEN == 3);
-
-/// The `law` Integer parameter of the XML: 1 pismc_continuous, 2 pismc_sign, 3 ijc.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Law {
-    PismcContinuous = 1,
-    PismcSign = 2,
-    Ijc = 3,
-}
-
-impl Law {
-    fn from_i32(v: i32) -> Option<Law> {
-        match v {
-            1 => Some(Law::PismcContinuous),
-            2 => Some(Law::PismcSign),
-            3 => Some(Law::Ijc),
-            _ => None,
-        }
-    }
-}
+// `vars` (the variable table, `Io`, `Outputs`) and `impl FmuVariables`, from `interface.rs`.
+include!(concat!(env!("OUT_DIR"), "/PismcController.rs"));
+use vars::{Io, Outputs};
 
 /// What one sample produces: the held outputs and the advanced integral state ξ.
 struct Sample {
@@ -272,6 +249,25 @@ impl PismcController {
         })
     }
 
+    /// The design's certificate (zeros before initialization): the calculated parameters.
+    fn certificate(&self) -> Certificate {
+        self.design.as_ref().map_or(
+            Certificate {
+                alpha: 0.0,
+                beta_s: 0.0,
+                gamma_min: [0.0; 3],
+            },
+            |d| d.certificate,
+        )
+    }
+
+    /// After a tunable γ is set: in stepComplete it takes effect from the next doStep.
+    fn gamma_changed(&mut self) {
+        if let Some(cert) = self.design.as_ref().map(|d| d.certificate) {
+            self.refresh_gamma(&cert);
+        }
+    }
+
     /// γ in use and whether it is certified, from the design's bounds. Re-run when a tunable γ
     /// changes in stepComplete: the bounds stay, only the gains move.
     fn refresh_gamma(&mut self, cert: &Certificate) {
@@ -345,152 +341,33 @@ impl PismcController {
 }
 
 impl FmuModel for PismcController {
-    crate::generated_metadata!(vars, io);
-
     fn new() -> Self {
+        // The declared fields get their starts from the layer right after.
         PismcController {
             params: PlantParams::default(),
             law: Law::PismcContinuous,
             clip_per_component: false,
-            nominal_at_goal: true,
+            nominal_at_goal: false,
             external_reference: false,
-            gamma_from_certificate: true,
+            gamma_from_certificate: false,
             compensate_delay: false,
             gamma: [0.0; 3],
-            gamma_margin: 1.1,
-            delta0: [2.0; 3],
+            gamma_margin: 0.0,
+            delta0: [0.0; 3],
             delta1: [0.0; 3],
-            poles: [-10.0, -15.0, -20.0],
-            nominal_payload: 10.0,
-            nominal_pl_ratio: 0.4,
-            nominal_theta: SepticMove::default().goal,
+            poles: [0.0; 3],
+            nominal_payload: 0.0,
+            nominal_pl_ratio: 0.0,
+            nominal_theta: [0.0; 3],
             trajectory: SepticMove::default(),
-            ijc_payload: 5.0,
-            prediction_payload: 10.0,
+            ijc_payload: 0.0,
+            prediction_payload: 0.0,
             io: Io::default(),
             xi: [0.0; 3],
             design: None,
             gamma_effective: [0.0; 3],
             gamma_certified: false,
         }
-    }
-
-    fn get_real(&self, vr: u32) -> Option<f64> {
-        let var = Real::from_value_reference(vr)?;
-        let cert = || self.design.as_ref().map(|d| &d.certificate);
-        Some(match var {
-            Real::Gamma(i) => self.gamma[i],
-            Real::GammaMargin => self.gamma_margin,
-            Real::Delta0(i) => self.delta0[i],
-            Real::Delta1(i) => self.delta1[i],
-            Real::Poles(i) => self.poles[i],
-            Real::NominalPayload => self.nominal_payload,
-            Real::NominalPlRatio => self.nominal_pl_ratio,
-            Real::NominalTheta(i) => self.nominal_theta[i],
-            Real::ThetaStart(i) => self.trajectory.start[i],
-            Real::ThetaGoal(i) => self.trajectory.goal[i],
-            Real::MoveTime => self.trajectory.move_time,
-            Real::IjcPayload => self.ijc_payload,
-            Real::PredictionPayload => self.prediction_payload,
-            Real::Alpha => cert().map_or(0.0, |c| c.alpha),
-            Real::BetaS => cert().map_or(0.0, |c| c.beta_s),
-            Real::GammaMin(i) => cert().map_or(0.0, |c| c.gamma_min[i]),
-            Real::GammaEffective(i) => self.gamma_effective[i],
-            PHYSICAL_PARAMETERS!() => parameter(&self.params, vars::real_name(vr)),
-        })
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) {
-        let Some(var) = Real::from_value_reference(vr) else {
-            return;
-        };
-        let slot = match var {
-            Real::Gamma(i) => &mut self.gamma[i],
-            Real::GammaMargin => &mut self.gamma_margin,
-            Real::Delta0(i) => &mut self.delta0[i],
-            Real::Delta1(i) => &mut self.delta1[i],
-            Real::Poles(i) => &mut self.poles[i],
-            Real::NominalPayload => &mut self.nominal_payload,
-            Real::NominalPlRatio => &mut self.nominal_pl_ratio,
-            Real::NominalTheta(i) => &mut self.nominal_theta[i],
-            Real::ThetaStart(i) => &mut self.trajectory.start[i],
-            Real::ThetaGoal(i) => &mut self.trajectory.goal[i],
-            Real::MoveTime => &mut self.trajectory.move_time,
-            Real::IjcPayload => &mut self.ijc_payload,
-            Real::PredictionPayload => &mut self.prediction_payload,
-            PHYSICAL_PARAMETERS!() => {
-                return set_parameter(&mut self.params, vars::real_name(vr), value)
-            }
-            // Calculated parameters: the layer never lets a caller set them.
-            Real::Alpha | Real::BetaS | Real::GammaMin(_) | Real::GammaEffective(_) => return,
-        };
-        *slot = value;
-        // γ is tunable: after initialization a new γ takes effect from the next doStep.
-        if matches!(var, Real::Gamma(_)) {
-            if let Some(cert) = self.design.as_ref().map(|d| d.certificate) {
-                self.refresh_gamma(&cert);
-            }
-        }
-    }
-
-    fn get_integer(&self, vr: u32) -> Option<i32> {
-        match Integer::from_value_reference(vr)? {
-            Integer::Law => Some(self.law as i32),
-        }
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32) {
-        match Integer::from_value_reference(vr) {
-            Some(Integer::Law) => {
-                if let Some(law) = Law::from_i32(value) {
-                    self.law = law;
-                }
-            }
-            None => {}
-        }
-    }
-
-    fn get_boolean(&self, vr: u32) -> Option<bool> {
-        Some(match Boolean::from_value_reference(vr)? {
-            Boolean::ClipPerComponent => self.clip_per_component,
-            Boolean::NominalAtGoal => self.nominal_at_goal,
-            Boolean::ExternalReference => self.external_reference,
-            Boolean::GammaFromCertificate => self.gamma_from_certificate,
-            Boolean::GammaCertified => self.gamma_certified,
-            Boolean::CompensateDelay => self.compensate_delay,
-        })
-    }
-
-    fn set_boolean(&mut self, vr: u32, value: bool) {
-        let slot = match Boolean::from_value_reference(vr) {
-            Some(Boolean::ClipPerComponent) => &mut self.clip_per_component,
-            Some(Boolean::NominalAtGoal) => &mut self.nominal_at_goal,
-            Some(Boolean::ExternalReference) => &mut self.external_reference,
-            Some(Boolean::GammaFromCertificate) => &mut self.gamma_from_certificate,
-            Some(Boolean::CompensateDelay) => &mut self.compensate_delay,
-            Some(Boolean::GammaCertified) | None => return,
-        };
-        *slot = value;
-    }
-
-    #[inline]
-    fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
-        // δ0 is tunable, so its rule must hold when it is set, not only at the design.
-        if let Some(Real::Delta0(i)) = Real::from_value_reference(vr) {
-            if value <= 0.0 {
-                return Err(format!("delta0[{}] = {value} must be > 0", i + 1));
-            }
-            return Ok(());
-        }
-        // Only physical parameters have a rule beyond [min, max]: the rest skip the name match.
-        if !matches!(Real::from_value_reference(vr), Some(PHYSICAL_PARAMETERS!())) {
-            return Ok(());
-        }
-        let name = vars::real_name(vr);
-        if PlantParams::must_be_positive(name) && value <= 0.0 {
-            return Err(format!("{name} = {value} must be > 0"));
-        }
-        Ok(())
     }
 
     fn initialize(&mut self, start_time: f64, log: &Logger) -> Result<(), String> {

@@ -8,7 +8,6 @@
 //! θ, θ̇ and PL stay continuous, and the held θ̈m and T are recomputed at once for the new mass
 //! (the same PL now accelerates a different inertia against a different gravity load).
 
-use super::{parameter, set_parameter};
 use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
 use crate::plant::{
@@ -18,19 +17,11 @@ use crate::plant::{
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-/// Generated from `modelDescription/HydraulicManipulator.xml` by build.rs.
-#[allow(clippy::all)]
-pub mod vars {
-    include!(concat!(
-        env!("OUT_DIR"),
-        "/HydraulicManipulator_variables.rs"
-    ));
-}
-use vars::{Boolean, Io, Outputs, Real};
+pub mod interface;
 
-// The model's arrays are per joint; the XML must agree.
-const _: () = assert!(vars::U_LEN == 3 && vars::THETAM_LEN == 3 && vars::THETA0_LEN == 3);
-const _: () = assert!(vars::LIMITEXCURSION_LEN == 3 && vars::PRESSURESATURATED_LEN == 3);
+// `vars` (the variable table, `Io`, `Outputs`) and `impl FmuVariables`, from `interface.rs`.
+include!(concat!(env!("OUT_DIR"), "/HydraulicManipulator.rs"));
+use vars::{Io, Outputs};
 
 /// The smallest fmi2SetupExperiment tolerance accepted: below it the embedded error estimate
 /// compares differences at the level of the arithmetic's rounding (measured in the README's
@@ -83,6 +74,21 @@ impl HydraulicManipulator {
         });
     }
 
+    /// After a parameter (or integrator.max_step) is set: the step's constants are stale.
+    fn parameters_changed(&mut self) {
+        self.prepared = None;
+    }
+
+    /// After the payload is set. Each step rebuilds its dynamics from the parameters; the held
+    /// outputs of the current state must follow now, or the next step would start from a θ̈m of
+    /// the old mass.
+    fn payload_changed(&mut self) {
+        self.parameters_changed();
+        let (alpha_m, tau) =
+            motor_acceleration_and_link_torque(&self.plant.params, &self.plant.state);
+        self.publish(alpha_m, tau);
+    }
+
     /// Updates the limit and clamp flags from the plant after a step and logs where they change
     /// (once per excursion).
     fn report_edges(&mut self, time: f64, saturated: [bool; 3], log: &Logger) {
@@ -126,73 +132,18 @@ impl HydraulicManipulator {
 }
 
 impl FmuModel for HydraulicManipulator {
-    crate::generated_metadata!(vars, io);
-
     fn new() -> Self {
         HydraulicManipulator {
             plant: Plant::at_rest(PlantParams::default(), &Vector3::zeros()),
             io: Io::default(),
             theta0: [0.0; 3],
-            max_step: 1e-4,
+            max_step: 0.0,
             tolerance: None,
             limit_excursion: [false; 3],
             pressure_saturated: [false; 3],
             prepared: None,
             pose: None,
         }
-    }
-
-    fn get_real(&self, vr: u32) -> Option<f64> {
-        Some(match Real::from_value_reference(vr)? {
-            Real::Theta0(i) => self.theta0[i],
-            Real::IntegratorMaxStep => self.max_step,
-            Real::Payload | PHYSICAL_PARAMETERS!() => {
-                parameter(&self.plant.params, vars::real_name(vr))
-            }
-        })
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) {
-        let Some(var) = Real::from_value_reference(vr) else {
-            return;
-        };
-        if !matches!(var, Real::Theta0(_)) {
-            self.prepared = None;
-        }
-        match var {
-            Real::Theta0(i) => self.theta0[i] = value,
-            Real::IntegratorMaxStep => self.max_step = value,
-            Real::Payload => {
-                set_parameter(&mut self.plant.params, vars::real_name(vr), value);
-                // Each step rebuilds its dynamics from the parameters; the held outputs of the
-                // current state must follow now, or the next step would start from a θ̈m
-                // of the old mass.
-                let (alpha_m, tau) =
-                    motor_acceleration_and_link_torque(&self.plant.params, &self.plant.state);
-                self.publish(alpha_m, tau);
-            }
-            PHYSICAL_PARAMETERS!() => {
-                set_parameter(&mut self.plant.params, vars::real_name(vr), value)
-            }
-        }
-    }
-
-    fn get_boolean(&self, vr: u32) -> Option<bool> {
-        Some(match Boolean::from_value_reference(vr)? {
-            Boolean::LimitExcursion(i) => self.limit_excursion[i],
-            Boolean::PressureSaturated(i) => self.pressure_saturated[i],
-        })
-    }
-
-    #[inline]
-    fn check_real(&self, vr: u32, value: f64) -> Result<(), String> {
-        // Only parameters have a rule beyond [min, max]; the layer does not ask about the inputs u.
-        let name = vars::real_name(vr);
-        let positive = PlantParams::must_be_positive(name) || name == "integrator.max_step";
-        if positive && value <= 0.0 {
-            return Err(format!("{name} = {value} must be > 0"));
-        }
-        Ok(())
     }
 
     fn initialize(&mut self, start_time: f64, log: &Logger) -> Result<(), String> {

@@ -1,0 +1,299 @@
+//! The FMI 2.0 modelDescription.xml of an FMU, written from its scalars with quick-xml, and the
+//! GUID, a hash of that text.
+
+use super::scalars::Scalar;
+use crate::fmi::declare::{Causality, Fmu, Initial, Type, Unit, Variability};
+use quick_xml::escape::partial_escape;
+use quick_xml::events::attributes::Attribute;
+use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
+use quick_xml::name::QName;
+use quick_xml::Writer;
+use sha2::{Digest, Sha256};
+
+/// What every FMU here shares: the package's metadata and the capabilities of the one FMI layer.
+pub struct Package {
+    pub version: &'static str,
+    pub license: &'static str,
+}
+
+const AUTHOR: &str = "hydro-pismc";
+const COPYRIGHT: &str = "Copyright 2026 hydro-pismc";
+
+/// The capabilities of the FMI layer, the same for every FMU on it.
+const CO_SIMULATION: &[(&str, &str)] = &[
+    ("needsExecutionTool", "false"),
+    ("canHandleVariableCommunicationStepSize", "true"),
+    ("canInterpolateInputs", "false"),
+    ("maxOutputDerivativeOrder", "0"),
+    ("canRunAsynchronuously", "false"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canNotUseMemoryManagementFunctions", "true"),
+    ("canGetAndSetFMUstate", "true"),
+    ("canSerializeFMUstate", "true"),
+    ("providesDirectionalDerivative", "false"),
+];
+
+/// The description and its GUID: the SHA-256 of the text written with `guid=""`, so any change
+/// to the interface changes it and a binary can never be paired with another description.
+pub fn model_description(
+    fmu: &Fmu,
+    scalars: &[Scalar],
+    units: &[Unit],
+    package: &Package,
+) -> (String, String) {
+    let unguided = write(fmu, scalars, units, package, "");
+    let hash = Sha256::digest(unguided.as_bytes());
+    let h: String = hash.iter().take(16).map(|b| format!("{b:02x}")).collect();
+    let guid = format!(
+        "{{{}-{}-{}-{}-{}}}",
+        &h[0..8],
+        &h[8..12],
+        &h[12..16],
+        &h[16..20],
+        &h[20..32]
+    );
+    (write(fmu, scalars, units, package, &guid), guid)
+}
+
+fn real(x: f64) -> String {
+    format!("{x:?}")
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+        Initial::None => panic!("initial=\"none\" is not an attribute value"),
+    }
+}
+
+/// Elements and attributes through quick-xml (indentation); writing to a Vec cannot fail, so
+/// the results are unwrapped.
+struct Xml(Writer<Vec<u8>>);
+
+/// An element with its attribute values escaped for double quotes: `&`, `<`, `>` and `"`, the
+/// apostrophes of the descriptions kept readable.
+fn element<'a>(name: &'a str, attrs: &[(&'a str, &str)]) -> BytesStart<'a> {
+    let mut e = BytesStart::new(name);
+    for (key, value) in attrs {
+        let escaped = partial_escape(*value).replace('"', "&quot;");
+        e.push_attribute(Attribute {
+            key: QName(key),
+            value: escaped.into(),
+        });
+    }
+    e
+}
+
+impl Xml {
+    fn open(&mut self, name: &str, attrs: &[(&str, &str)]) {
+        let e = element(name, attrs);
+        self.0.write_event(Event::Start(e)).expect("write to Vec");
+    }
+    fn empty(&mut self, name: &str, attrs: &[(&str, &str)]) {
+        let e = element(name, attrs);
+        self.0.write_event(Event::Empty(e)).expect("write to Vec");
+    }
+    fn close(&mut self, name: &str) {
+        self.0
+            .write_event(Event::End(BytesEnd::new(name)))
+            .expect("write to Vec");
+    }
+}
+
+fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid: &str) -> String {
+    let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
+    x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
+        .expect("write to Vec");
+    x.open(
+        "fmiModelDescription",
+        &[
+            ("fmiVersion", "2.0"),
+            ("modelName", fmu.model_identifier),
+            ("guid", guid),
+            ("description", fmu.description),
+            ("author", AUTHOR),
+            ("version", package.version),
+            ("copyright", COPYRIGHT),
+            ("license", package.license),
+            ("variableNamingConvention", "structured"),
+            ("numberOfEventIndicators", "0"),
+        ],
+    );
+    let mut cs = vec![("modelIdentifier", fmu.model_identifier)];
+    cs.extend_from_slice(CO_SIMULATION);
+    x.empty("CoSimulation", &cs);
+
+    x.open("UnitDefinitions", &[]);
+    for unit in units
+        .iter()
+        .filter(|u| scalars.iter().any(|s| s.unit == Some(u.name)))
+    {
+        x.open("Unit", &[("name", unit.name)]);
+        let exponents: Vec<(&str, String)> =
+            unit.base.iter().map(|(b, e)| (*b, e.to_string())).collect();
+        let attrs: Vec<(&str, &str)> = exponents.iter().map(|(b, e)| (*b, e.as_str())).collect();
+        x.empty("BaseUnit", &attrs);
+        for (name, factor) in unit.display {
+            x.empty("DisplayUnit", &[("name", name), ("factor", &real(*factor))]);
+        }
+        x.close("Unit");
+    }
+    x.close("UnitDefinitions");
+
+    let mut enumerations: Vec<_> = Vec::new();
+    for s in scalars {
+        if let Type::Enumeration(e) = s.ty {
+            if !enumerations
+                .iter()
+                .any(|known: &&crate::fmi::declare::Enumeration| known.name == e.name)
+            {
+                enumerations.push(e);
+            }
+        }
+    }
+    if !enumerations.is_empty() {
+        x.open("TypeDefinitions", &[]);
+        for e in enumerations {
+            x.open(
+                "SimpleType",
+                &[("name", e.name), ("description", e.description)],
+            );
+            x.open("Enumeration", &[]);
+            for (name, value, description, _) in e.items {
+                x.empty(
+                    "Item",
+                    &[
+                        ("name", name),
+                        ("value", &value.to_string()),
+                        ("description", description),
+                    ],
+                );
+            }
+            x.close("Enumeration");
+            x.close("SimpleType");
+        }
+        x.close("TypeDefinitions");
+    }
+
+    x.open("LogCategories", &[]);
+    for (name, description) in fmu.log_categories {
+        x.empty("Category", &[("name", name), ("description", description)]);
+    }
+    x.close("LogCategories");
+    let (start, stop, step) = fmu.default_experiment;
+    x.empty(
+        "DefaultExperiment",
+        &[
+            ("startTime", &real(start)),
+            ("stopTime", &real(stop)),
+            ("stepSize", &real(step)),
+        ],
+    );
+
+    x.open("ModelVariables", &[]);
+    for s in scalars {
+        let vr = s.value_reference.to_string();
+        let mut attrs = vec![
+            ("name", s.name.as_str()),
+            ("valueReference", vr.as_str()),
+            ("causality", causality(s.causality)),
+            ("variability", variability(s.variability)),
+        ];
+        if let Some(i) = s.initial {
+            attrs.push(("initial", initial(i)));
+        }
+        attrs.push(("description", &s.description));
+        x.open("ScalarVariable", &attrs);
+        let (tag, start) = match s.ty {
+            Type::Real => ("Real", s.start.map(real)),
+            Type::Integer => ("Integer", s.start.map(|v| (v as i32).to_string())),
+            Type::Enumeration(_) => ("Enumeration", s.start.map(|v| (v as i32).to_string())),
+            Type::Boolean => ("Boolean", s.start.map(|v| (v != 0.0).to_string())),
+        };
+        let (min, max) = (s.min.map(real), s.max.map(real));
+        let mut attrs: Vec<(&str, &str)> = Vec::new();
+        if let Type::Enumeration(e) = s.ty {
+            attrs.push(("declaredType", e.name));
+        }
+        let optional = [
+            ("unit", s.unit),
+            ("displayUnit", s.display_unit),
+            ("min", min.as_deref()),
+            ("max", max.as_deref()),
+            ("start", start.as_deref()),
+        ];
+        attrs.extend(optional.iter().filter_map(|(k, v)| Some((*k, (*v)?))));
+        x.empty(tag, &attrs);
+        x.close("ScalarVariable");
+    }
+    x.close("ModelVariables");
+
+    // 1-based indices into ModelVariables, as the ModelStructure names variables.
+    let index_of = |name: &str| {
+        scalars
+            .iter()
+            .position(|s| s.name == name)
+            .map(|i| i + 1)
+            .expect("dependencies were checked")
+    };
+    x.open("ModelStructure", &[]);
+    x.open("Outputs", &[]);
+    // No output depends directly on an input: every FMU here is sampled-data or has its outputs
+    // a function of its state only.
+    for (i, _) in scalars
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.causality == Causality::Output)
+    {
+        x.empty(
+            "Unknown",
+            &[("index", &(i + 1).to_string()), ("dependencies", "")],
+        );
+    }
+    x.close("Outputs");
+    x.open("InitialUnknowns", &[]);
+    for (i, s) in scalars.iter().enumerate() {
+        let Some(deps) = &s.dependencies else {
+            continue;
+        };
+        let mut indices: Vec<usize> = deps.iter().map(|d| index_of(d)).collect();
+        indices.sort_unstable();
+        let list: Vec<String> = indices.iter().map(usize::to_string).collect();
+        x.empty(
+            "Unknown",
+            &[
+                ("index", &(i + 1).to_string()),
+                ("dependencies", &list.join(" ")),
+            ],
+        );
+    }
+    x.close("InitialUnknowns");
+    x.close("ModelStructure");
+    x.close("fmiModelDescription");
+    let mut text = String::from_utf8(x.0.into_inner()).expect("quick-xml writes UTF-8");
+    text.push('\n');
+    text
+}

@@ -1,0 +1,166 @@
+//! The HydraulicManipulator's interface, each variable declared once (read by build.rs, which
+//! generates the modelDescription XML and the typed access from it; see [`crate::fmi::declare`]).
+//! Its inputs and outputs are [`PORTS`], shared with the pass-through plant.
+
+use crate::fmi::declare::{boolean, real, Fmu, Part, Shared, Var};
+use crate::fmus::plant_parameters::PHYSICAL;
+
+pub const INTERFACE: Fmu = Fmu {
+    model_identifier: "HydraulicManipulator",
+    description: "3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u).",
+    io_field: "io",
+    log_categories: &[
+        ("logStatusError", "Errors: always reported"),
+        ("logStatusWarning", "Warnings: pressure clamp, limit excursions"),
+        ("logStatusDiscard", "Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"),
+        ("logEvents", "Physical events: limit excursions entered and left, pressure saturation"),
+        ("logCalls", "Every FMI call with its arguments"),
+    ],
+    default_experiment: (0.0, 4.0, 1e-4),
+    variables: &[
+        Part::Vars(PORTS),
+        Part::Vars(PARAMETERS),
+        Part::Shared(Shared {
+            vars: PHYSICAL,
+            first_vr: 110,
+            path: "plant.params",
+            then: Some("parameters_changed"),
+            description_prefix: "",
+        }),
+        Part::Vars(INTEGRATOR),
+        Part::Vars(FLAGS),
+    ],
+};
+
+/// The valve commands in, the state and link torques out (the Real inputs and outputs).
+pub const PORTS: &[Var] = &[
+    real("u", 1)
+        .joints()
+        .input()
+        .unit("V")
+        .start(0.0)
+        .about("Servo-valve command of joint {i} (clamped to +-u_max inside)"),
+    real("theta_m", 11)
+        .joints()
+        .output()
+        .unit("rad")
+        .about("Motor angle theta_m (paper state X, 1st entry), joint {i}")
+        .depends(&["theta0[{i}]", "ng"]),
+    real("omega_m", 14)
+        .joints()
+        .output()
+        .unit("rad/s")
+        .about("Motor speed dtheta_m/dt (paper state X, 2nd entry), joint {i}")
+        .depends(&[]),
+    real("alpha_m", 17)
+        .joints()
+        .output()
+        .unit("rad/s2")
+        .about("Motor acceleration d2theta_m/dt2 (paper state X, 3rd entry), joint {i}")
+        .depends(&[]),
+    real("theta", 20)
+        .joints()
+        .output()
+        .unit("rad")
+        .display("deg")
+        .about("Link angle theta = ng theta_m (upright zero), joint {i}")
+        .depends(&["theta0[{i}]"]),
+    real("omega", 23)
+        .joints()
+        .output()
+        .unit("rad/s")
+        .display("deg/s")
+        .about("Link speed, joint {i}")
+        .depends(&[]),
+    real("p_L", 26)
+        .joints()
+        .output()
+        .unit("Pa")
+        .display("bar")
+        .about("Load pressure P_L, joint {i}")
+        .depends_each(&[
+            &["theta0[1]", "Dm", "G", "Gn", "ng"],
+            &[
+                "payload",
+                "theta0[2]",
+                "theta0[3]",
+                "m2",
+                "m3",
+                "l2",
+                "l3",
+                "lc2",
+                "lc3",
+                "g0",
+                "Dm",
+                "G",
+                "Gn",
+                "ng",
+            ],
+            &[
+                "payload",
+                "theta0[2]",
+                "theta0[3]",
+                "m3",
+                "l3",
+                "lc3",
+                "g0",
+                "Dm",
+                "G",
+                "Gn",
+                "ng",
+            ],
+        ]),
+    real("tau", 29)
+        .joints()
+        .output()
+        .unit("N.m")
+        .about("Link-side joint torque T = M(theta) theta'' + c + g, joint {i}")
+        .depends_each(&[
+            &[],
+            &[
+                "payload",
+                "theta0[2]",
+                "theta0[3]",
+                "m2",
+                "m3",
+                "l2",
+                "l3",
+                "lc2",
+                "lc3",
+                "g0",
+            ],
+            &["payload", "theta0[2]", "theta0[3]", "m3", "l3", "lc3", "g0"],
+        ]),
+];
+
+const PARAMETERS: &[Var] = &[
+    real("payload", 100).parameter("plant.params.payload").tunable().then("payload_changed")
+        .unit("kg").min(0.0).max(10.0).start(0.0)
+        .about("Payload mp: end effector and load as a point mass at the wrist. Tunable: a grasp or release between steps keeps theta, omega, p_L and changes alpha_m and tau at once"),
+    real("theta0", 101)
+        .joints().parameter("theta0")
+        .unit("rad").display("deg").start(0.0)
+        .about("Initial link angle of joint {i}; the arm starts at rest in equilibrium"),
+];
+
+const INTEGRATOR: &[Var] = &[
+    real("integrator.max_step", 150).parameter("max_step").then("parameters_changed")
+        .unit("s").positive().start(0.0001)
+        .about("Largest classical-RK4 sub-step; each doStep starts from ceil(h/max_step) equal sub-steps, refined where a stiffness bound or the embedded error estimate (fmi2SetupExperiment tolerance, default 1e-6) requires, and lands exactly on t+h"),
+];
+
+/// The Boolean outputs: limit excursions and pressure saturation.
+pub const FLAGS: &[Var] = &[
+    boolean("limit_excursion", 401)
+        .joints().output().discrete().reads("limit_excursion")
+        .about("True while joint {i} is outside its Table 1 angle or speed limit (reported, never clamped)")
+        .depends(&["theta0[{i}]"]),
+    boolean("pressure_saturated", 404)
+        .joints().output().discrete().reads("pressure_saturated")
+        .about("True while joint {i}'s load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)")
+        .depends_each(&[
+            &["u[1]", "theta0[1]", "Dm", "G", "Gn", "ng", "Ps"],
+            &["u[2]", "payload", "theta0[2]", "theta0[3]", "m2", "m3", "l2", "l3", "lc2", "lc3", "g0", "Dm", "G", "Gn", "ng", "Ps"],
+            &["u[3]", "payload", "theta0[2]", "theta0[3]", "m3", "l3", "lc3", "g0", "Dm", "G", "Gn", "ng", "Ps"],
+        ]),
+];
