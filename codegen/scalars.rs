@@ -160,7 +160,7 @@ fn push(
             positive: v.positive,
             unit: v.unit,
             display_unit: v.display_unit,
-            description: format!("{description_prefix}{}", fill(v.description)),
+            description: describe(v, description_prefix, &fill(v.description)),
             base: v.name,
             index,
             access: v.access,
@@ -169,6 +169,22 @@ fn push(
             dependencies,
         });
     }
+}
+
+/// The declared description, after the shared part's prefix; an enumeration's items follow
+/// (`: 1 = name (description), ...`), the only place an FMI Integer can list them.
+fn describe(v: &Var, prefix: &str, text: &str) -> String {
+    let mut out = format!("{prefix}{text}");
+    if let Type::Enumeration(e) = v.ty {
+        let items: Vec<String> = e
+            .items
+            .iter()
+            .map(|(name, value, description, _)| format!("{value} = {name} ({description})"))
+            .collect();
+        out.push_str(": ");
+        out.push_str(&items.join(", "));
+    }
+    out
 }
 
 /// Value references below this index the generated lookup tables directly.

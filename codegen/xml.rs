@@ -163,41 +163,6 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
     }
     x.close("UnitDefinitions");
 
-    let mut enumerations: Vec<_> = Vec::new();
-    for s in scalars {
-        if let Type::Enumeration(e) = s.ty {
-            if !enumerations
-                .iter()
-                .any(|known: &&crate::fmi::declare::Enumeration| known.name == e.name)
-            {
-                enumerations.push(e);
-            }
-        }
-    }
-    if !enumerations.is_empty() {
-        x.open("TypeDefinitions", &[]);
-        for e in enumerations {
-            x.open(
-                "SimpleType",
-                &[("name", e.name), ("description", e.description)],
-            );
-            x.open("Enumeration", &[]);
-            for (name, value, description, _) in e.items {
-                x.empty(
-                    "Item",
-                    &[
-                        ("name", name),
-                        ("value", &value.to_string()),
-                        ("description", description),
-                    ],
-                );
-            }
-            x.close("Enumeration");
-            x.close("SimpleType");
-        }
-        x.close("TypeDefinitions");
-    }
-
     x.open("LogCategories", &[]);
     for (name, description) in fmu.log_categories {
         x.empty("Category", &[("name", name), ("description", description)]);
@@ -230,14 +195,19 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
         let (tag, start) = match s.ty {
             Type::Real => ("Real", s.start.map(real)),
             Type::Integer => ("Integer", s.start.map(|v| (v as i32).to_string())),
-            Type::Enumeration(_) => ("Enumeration", s.start.map(|v| (v as i32).to_string())),
+            // An enumeration travels as an FMI Integer with its items' range (an FMI 2.0
+            // Enumeration is ignored by libcosim, one of the importers this project supports).
+            Type::Enumeration(_) => ("Integer", s.start.map(|v| (v as i32).to_string())),
             Type::Boolean => ("Boolean", s.start.map(|v| (v != 0.0).to_string())),
         };
-        let (min, max) = (s.min.map(real), s.max.map(real));
+        let (min, max) = match s.ty {
+            Type::Enumeration(_) => {
+                let (lo, hi) = s.range();
+                (Some((lo as i32).to_string()), Some((hi as i32).to_string()))
+            }
+            _ => (s.min.map(real), s.max.map(real)),
+        };
         let mut attrs: Vec<(&str, &str)> = Vec::new();
-        if let Type::Enumeration(e) = s.ty {
-            attrs.push(("declaredType", e.name));
-        }
         let optional = [
             ("unit", s.unit),
             ("displayUnit", s.display_unit),

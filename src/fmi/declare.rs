@@ -83,9 +83,11 @@ pub enum Type {
     Enumeration(&'static Enumeration),
 }
 
-/// An enumeration type (`TypeDefinitions`), generated as a Rust enum with the same items.
+/// The items of an Integer that names a choice, generated as a Rust enum. The XML carries it as an
+/// FMI Integer with the items' range and lists them in the variable's description: an FMI 2.0
+/// Enumeration would be the standard's word for it, but libcosim ignores such variables.
 pub struct Enumeration {
-    /// The SimpleType's name and the Rust enum's.
+    /// The Rust enum's name.
     pub name: &'static str,
     pub description: &'static str,
     /// `(FMI item name, value, description, Rust variant)`.

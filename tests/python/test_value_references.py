@@ -54,3 +54,20 @@ def test_the_check_finds_a_shared_number():
         _check([("u[1]", "Real", 1), ("flag", "Boolean", 1)])
     with pytest.raises(AssertionError, match="outside"):
         _check([("flag", "Boolean", 7)])
+
+
+def test_the_python_law_table_is_the_declared_one():
+    """``law`` is declared once, with its items (src/fmus/pismc_controller/interface.rs); the XML
+    lists them in the variable's description, its min/max are their range, and the Python
+    library's ``LAWS`` (names for ``Scenario.law``) must say the same."""
+    import re
+
+    from hydro_pismc.cosim import LAWS
+
+    for xml in ("PismcController.xml", "PassThroughController.xml"):
+        root = ET.parse(REPO / "modelDescription" / xml).getroot()
+        (law,) = [v for v in root.iter("ScalarVariable") if v.get("name") == "law"]
+        items = {name: int(value) for value, name in re.findall(r"(\d+) = (\w+) \(", law.get("description"))}
+        assert items == LAWS, xml
+        integer = law.find("Integer")
+        assert (int(integer.get("min")), int(integer.get("max"))) == (min(LAWS.values()), max(LAWS.values()))

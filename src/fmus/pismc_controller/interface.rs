@@ -47,7 +47,7 @@ pub const LAW: Enumeration = Enumeration {
         (
             "ijc",
             3,
-            "The Independent Joint Control baseline, eq. 26",
+            "the Independent Joint Control baseline, eq. 26",
             "Ijc",
         ),
     ],
@@ -138,7 +138,7 @@ pub const PORTS: &[Var] = &[
 
 const PARAMETERS: &[Var] = &[
     enumeration("law", 301, &LAW).parameter("law").start(1.0)
-        .about("Control law: 1 = pismc_continuous (PISMC with the continuous switching function (25)), 2 = pismc_sign (PISMC with the sign function), 3 = ijc (the Independent Joint Control baseline, eq. 26)"),
+        .about("Control law"),
     boolean("clip_per_component", 401).parameter("clip_per_component").start_bool(false)
         .about("Clip each command component alone instead of the direction-preserving limit (shows the failure of MODEL.md 7.2)"),
     boolean("nominal_at_goal", 402).parameter("nominal_at_goal").start_bool(true)
