@@ -2,7 +2,7 @@
 //! of `src/fmi/declare.rs`): per FMU, `OUT_DIR/<modelIdentifier>.xml` (the modelDescription, with
 //! its GUID a hash of the text) and `OUT_DIR/<modelIdentifier>.rs` (the variable table, the `Io`
 //! block and the typed get/set/check the model's module includes); once, the enumeration types
-//! and the defaults of the plant's parameter structs. `modelDescription/` holds the committed
+//! the defaults of the plant's parameter structs and the list of every FMU's description. `modelDescription/` holds the committed
 //! copies of the XML; `tests/model_descriptions.rs` keeps them equal to these.
 
 use std::{env, fs, path::Path};
@@ -63,12 +63,14 @@ fn main() {
         license: env!("CARGO_PKG_LICENSE"),
     };
     let mut enumerations: Vec<&Enumeration> = Vec::new();
+    let mut descriptions = Vec::new();
     for fmu in FMUS {
         let scalars = scalars::flatten(fmu);
         let (description, guid) = xml::model_description(fmu, &scalars, units::UNITS, &package);
         let id = fmu.model_identifier;
         fs::write(out.join(format!("{id}.xml")), description).expect("writable OUT_DIR");
         let code = rust::model_code(fmu, &scalars, &guid);
+        descriptions.push((id, guid.clone()));
         fs::write(out.join(format!("{id}.rs")), code).expect("writable OUT_DIR");
         for s in &scalars {
             if let Type::Enumeration(e) = s.ty {
@@ -78,11 +80,13 @@ fn main() {
             }
         }
     }
-    fs::write(
-        out.join("enumerations.rs"),
-        rust::enumerations(&enumerations),
-    )
-    .expect("writable OUT_DIR");
+    let write =
+        |name: &str, text: String| fs::write(out.join(name), text).expect("writable OUT_DIR");
+    write(
+        "model_descriptions.rs",
+        rust::description_list(&descriptions),
+    );
+    write("enumerations.rs", rust::enumerations(&enumerations));
     let defaults = rust::defaults(plant_parameters::PHYSICAL, plant_parameters::DEFAULTS_OF);
-    fs::write(out.join("plant_parameters.rs"), defaults).expect("writable OUT_DIR");
+    write("plant_parameters.rs", defaults);
 }

@@ -2,9 +2,7 @@
 //! into elements, shared parts placed at the FMU's value references and field, `{i}` filled in,
 //! dependency names checked. Everything generated (XML and Rust) is written from this list.
 
-use crate::fmi::declare::{
-    Access, Causality, Dependencies, Fmu, Initial, Part, Start, Type, Var, Variability,
-};
+use crate::fmi::declare::{Access, Causality, Fmu, Initial, Part, Start, Type, Var, Variability};
 
 /// One `ScalarVariable`.
 pub struct Scalar {
@@ -130,13 +128,23 @@ fn push(
                 Some(xs[k])
             }
         };
-        let dependencies = match v.dependencies {
-            Dependencies::NotUnknown => None,
-            _ if !keep_dependencies => Some(Vec::new()),
-            Dependencies::All(names) => Some(names.iter().map(|n| fill(n)).collect()),
-            Dependencies::PerElement(lists) => {
-                assert_eq!(lists.len(), elements, "{}: one list per element", v.name);
-                Some(lists[k].iter().map(|n| n.to_string()).collect())
+        let d = v.dependencies;
+        let dependencies = match (d.unknown, keep_dependencies) {
+            (false, _) => None,
+            (true, false) => Some(Vec::new()),
+            (true, true) => {
+                let each: &[&str] = match d.each {
+                    [] => &[],
+                    lists => {
+                        assert_eq!(lists.len(), elements, "{}: one list per element", v.name);
+                        lists[k]
+                    }
+                };
+                let mut names: Vec<String> = d.all.iter().map(|n| fill(n)).collect();
+                names.extend(each.iter().map(|n| n.to_string()));
+                names.sort();
+                names.dedup();
+                Some(names)
             }
         };
         let path = match v.access {

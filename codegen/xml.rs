@@ -2,7 +2,7 @@
 //! GUID, a hash of that text.
 
 use super::scalars::Scalar;
-use crate::fmi::declare::{Causality, Fmu, Initial, Type, Unit, Variability};
+use crate::fmi::declare::{Causality, Fmu, Initial, Type, Unit, Variability, LOG_CATEGORIES};
 use quick_xml::escape::partial_escape;
 use quick_xml::events::attributes::Attribute;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
@@ -164,7 +164,11 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
     x.close("UnitDefinitions");
 
     x.open("LogCategories", &[]);
-    for (name, description) in fmu.log_categories {
+    for (name, shared) in LOG_CATEGORIES {
+        let description = shared.unwrap_or(match name {
+            "logStatusWarning" => fmu.logs.warnings,
+            _ => fmu.logs.events,
+        });
         x.empty("Category", &[("name", name), ("description", description)]);
     }
     x.close("LogCategories");

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PassThroughController" guid="{c431aea1-fc47-3319-5984-e72a14d37a22}" description="Benchmark floor: a trivial pass-through with the PismcController's inputs, outputs and the law and u_max parameters (same names, value references and types). doStep copies the inputs theta_m[i], omega_m[i], alpha_m[i] into u[i], sigma[i], theta_d[i] and theta_m[i] into e[i]. It does no control: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="PassThroughController" guid="{744e085c-8d92-8104-41be-466fb4a0ad66}" description="Benchmark floor: a trivial pass-through with the PismcController's inputs, outputs and the law and u_max parameters (same names, value references and types). doStep copies the inputs theta_m[i], omega_m[i], alpha_m[i] into u[i], sigma[i], theta_d[i] and theta_m[i] into e[i]. It does no control: a master driving it measures the importer's own cost per call." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="PassThroughController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -25,7 +25,7 @@
     <Category name="logStatusWarning" description="Warnings (the pass-through issues none)"/>
     <Category name="logStatusDiscard" description="Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"/>
     <Category name="logEvents" description="Events (the pass-through issues none)"/>
-    <Category name="logCalls" description="Every FMI call"/>
+    <Category name="logCalls" description="Every FMI call with its arguments"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="4.0" stepSize="0.0001"/>
   <ModelVariables>

@@ -3,37 +3,18 @@
 //! of the XML. After changing a declaration, write the new XML with
 //! `UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test model_descriptions` and commit it.
 
-use hydro_pismc::fmus::{hydraulic_manipulator, pass_through, pismc_controller};
+use hydro_pismc::fmus::MODEL_DESCRIPTIONS;
 use std::path::Path;
-
-const GENERATED: [(&str, &str); 4] = [
-    (
-        hydraulic_manipulator::vars::MODEL_IDENTIFIER,
-        hydraulic_manipulator::vars::MODEL_DESCRIPTION,
-    ),
-    (
-        pismc_controller::vars::MODEL_IDENTIFIER,
-        pismc_controller::vars::MODEL_DESCRIPTION,
-    ),
-    (
-        pass_through::plant::vars::MODEL_IDENTIFIER,
-        pass_through::plant::vars::MODEL_DESCRIPTION,
-    ),
-    (
-        pass_through::controller::vars::MODEL_IDENTIFIER,
-        pass_through::controller::vars::MODEL_DESCRIPTION,
-    ),
-];
 
 #[test]
 fn committed_model_descriptions_are_the_generated_ones() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("modelDescription");
     let update = std::env::var_os("UPDATE_MODEL_DESCRIPTIONS").is_some();
     let mut stale = Vec::new();
-    for (id, generated) in GENERATED {
+    for (id, generated, _) in MODEL_DESCRIPTIONS {
         let path = dir.join(format!("{id}.xml"));
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
-        if committed != generated {
+        if committed != *generated {
             if update {
                 std::fs::write(&path, generated).expect("writable modelDescription/");
             } else {
@@ -52,24 +33,37 @@ fn committed_model_descriptions_are_the_generated_ones() {
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
         .collect();
     files.sort();
-    let mut expected: Vec<String> = GENERATED
+    let mut expected: Vec<String> = MODEL_DESCRIPTIONS
         .iter()
-        .map(|(id, _)| format!("{id}.xml"))
+        .map(|(id, _, _)| format!("{id}.xml"))
         .collect();
     expected.sort();
     assert_eq!(files, expected);
 }
 
-/// The GUID is the hash of the description's text: the one in the XML is the one compiled in.
+/// The GUID is the hash of the description's text: the one in the XML is the one compiled into
+/// the model (and so into its binary).
 #[test]
-fn the_guid_in_each_description_is_the_binary_s() {
-    let guids = [
-        hydraulic_manipulator::vars::GUID,
-        pismc_controller::vars::GUID,
-        pass_through::plant::vars::GUID,
-        pass_through::controller::vars::GUID,
+fn each_description_carries_its_model_s_guid() {
+    use hydro_pismc::fmi::FmuVariables;
+    use hydro_pismc::fmus::pass_through::{PassThroughController, PassThroughPlant};
+    use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
+    let models = [
+        (
+            HydraulicManipulator::MODEL_IDENTIFIER,
+            HydraulicManipulator::GUID,
+        ),
+        (PismcController::MODEL_IDENTIFIER, PismcController::GUID),
+        (PassThroughPlant::MODEL_IDENTIFIER, PassThroughPlant::GUID),
+        (
+            PassThroughController::MODEL_IDENTIFIER,
+            PassThroughController::GUID,
+        ),
     ];
-    for ((id, xml), guid) in GENERATED.iter().zip(guids) {
+    assert_eq!(models.len(), MODEL_DESCRIPTIONS.len());
+    for (id, xml, guid) in MODEL_DESCRIPTIONS {
+        let (_, model_guid) = models.iter().find(|(m, _)| m == id).expect("a model");
+        assert_eq!(guid, model_guid, "{id}");
         assert!(xml.contains(&format!("guid=\"{guid}\"")), "{id}");
     }
 }

@@ -42,13 +42,32 @@ pub struct Fmu {
     pub description: &'static str,
     /// The model's field holding its generated `Io` block (the Real inputs and outputs).
     pub io_field: &'static str,
-    /// `(name, description)` of each log category.
-    pub log_categories: &'static [(&'static str, &'static str)],
+    /// What this FMU logs under `logStatusWarning` and `logEvents` (see [`LOG_CATEGORIES`]).
+    pub logs: Logs,
     /// startTime, stopTime, stepSize of the DefaultExperiment.
     pub default_experiment: (f64, f64, f64),
     /// Every variable, in the XML's order.
     pub variables: &'static [Part],
 }
+
+/// The descriptions of the log categories whose content depends on the model.
+pub struct Logs {
+    pub warnings: &'static str,
+    pub events: &'static str,
+}
+
+/// The log categories of the FMI layer, in the XML's order, with the descriptions every FMU
+/// shares (`None`: the model's own, from [`Logs`]). The layer's `Category` names them by index.
+pub const LOG_CATEGORIES: [(&str, Option<&str>); 5] = [
+    ("logStatusError", Some("Errors: always reported")),
+    ("logStatusWarning", None),
+    (
+        "logStatusDiscard",
+        Some("Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"),
+    ),
+    ("logEvents", None),
+    ("logCalls", Some("Every FMI call with its arguments")),
+];
 
 /// A run of variables in the XML's order.
 pub enum Part {
@@ -116,15 +135,14 @@ pub enum Start {
 }
 
 /// The variables an output or calculated parameter depends on at initialization
-/// (`ModelStructure/InitialUnknowns`), by name; `{i}` stands for the element's index (1-based).
+/// (`ModelStructure/InitialUnknowns`), by name: the union of `all` (`{i}` stands for the
+/// element's index, 1-based) and, per element, `each[i]`.
 #[derive(Clone, Copy)]
-pub enum Dependencies {
-    /// Not an initial unknown (a parameter, an input).
-    NotUnknown,
-    /// The same list for every element.
-    All(&'static [&'static str]),
-    /// One list per element.
-    PerElement(&'static [&'static [&'static str]]),
+pub struct Dependencies {
+    /// Is the variable an initial unknown at all (false for parameters and inputs)?
+    pub unknown: bool,
+    pub all: &'static [&'static str],
+    pub each: &'static [&'static [&'static str]],
 }
 
 /// One declared variable (an array when `len > 0`: elements `name[1]` … `name[len]` at
@@ -174,7 +192,11 @@ const fn var(name: &'static str, vr: u32, ty: Type) -> Var {
         description: "",
         access: Access::Io,
         then: None,
-        dependencies: Dependencies::NotUnknown,
+        dependencies: Dependencies {
+            unknown: false,
+            all: &[],
+            each: &[],
+        },
     }
 }
 
@@ -306,15 +328,25 @@ impl Var {
             ..self
         }
     }
+    /// An initial unknown depending on `on` (every element, `{i}` its own index).
     pub const fn depends(self, on: &'static [&'static str]) -> Var {
         Var {
-            dependencies: Dependencies::All(on),
+            dependencies: Dependencies {
+                unknown: true,
+                all: on,
+                ..self.dependencies
+            },
             ..self
         }
     }
+    /// An initial unknown whose element `i` depends on `on[i]` too.
     pub const fn depends_each(self, on: &'static [&'static [&'static str]]) -> Var {
         Var {
-            dependencies: Dependencies::PerElement(on),
+            dependencies: Dependencies {
+                unknown: true,
+                each: on,
+                ..self.dependencies
+            },
             ..self
         }
     }

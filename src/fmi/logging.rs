@@ -40,14 +40,10 @@ impl Category {
         Category::Calls,
     ];
 
+    /// The name the model descriptions declare it by ([`super::declare::LOG_CATEGORIES`], in
+    /// the same order).
     pub fn name(self) -> &'static str {
-        match self {
-            Category::Error => "logStatusError",
-            Category::Warning => "logStatusWarning",
-            Category::Discard => "logStatusDiscard",
-            Category::Events => "logEvents",
-            Category::Calls => "logCalls",
-        }
+        super::declare::LOG_CATEGORIES[self as usize].0
     }
 
     fn bit(self) -> u8 {

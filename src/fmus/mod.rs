@@ -22,3 +22,6 @@ include!(concat!(env!("OUT_DIR"), "/enumerations.rs"));
 
 // `Default` of the plant's parameter structs, from the starts of `plant_parameters::PHYSICAL`.
 include!(concat!(env!("OUT_DIR"), "/plant_parameters.rs"));
+
+// `MODEL_DESCRIPTIONS`: every FMU's generated XML, by build.rs.
+include!(concat!(env!("OUT_DIR"), "/model_descriptions.rs"));

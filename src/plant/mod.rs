@@ -6,6 +6,8 @@
 //! - [`state`], [`dynamics`]: §4 the 9-state integrated plant.
 //! - [`integrator`]: classical RK4 with equal sub-steps, and with an embedded error estimate.
 //! - [`stiffness`]: a bound on the plant's fastest rate against RK4's stability limit.
+//! - [`linalg`]: the small dense solves, on the stack.
+//! - `simulator` (private; [`Plant`] re-exported): the state, the held input and one step.
 
 pub mod actuator;
 pub mod arm;

@@ -2,20 +2,17 @@
 //! generates the modelDescription XML and the typed access from it; see [`crate::fmi::declare`]).
 //! Its inputs and outputs are [`PORTS`], shared with the pass-through plant.
 
-use crate::fmi::declare::{boolean, real, Fmu, Part, Shared, Var};
+use crate::fmi::declare::{boolean, real, Fmu, Logs, Part, Shared, Var};
 use crate::fmus::plant_parameters::PHYSICAL;
 
 pub const INTERFACE: Fmu = Fmu {
     model_identifier: "HydraulicManipulator",
     description: "3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u).",
     io_field: "io",
-    log_categories: &[
-        ("logStatusError", "Errors: always reported"),
-        ("logStatusWarning", "Warnings: pressure clamp, limit excursions"),
-        ("logStatusDiscard", "Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"),
-        ("logEvents", "Physical events: limit excursions entered and left, pressure saturation"),
-        ("logCalls", "Every FMI call with its arguments"),
-    ],
+    logs: Logs {
+        warnings: "Warnings: pressure clamp, limit excursions",
+        events: "Physical events: limit excursions entered and left, pressure saturation",
+    },
     default_experiment: (0.0, 4.0, 1e-4),
     variables: &[
         Part::Vars(PORTS),
@@ -31,6 +28,25 @@ pub const INTERFACE: Fmu = Fmu {
         Part::Vars(FLAGS),
     ],
 };
+
+/// What the gravity torque on joint i at rest depends on: the links (and payload) beyond it, at
+/// their start angles. The load pressure holding the arm and the link torques follow from it.
+const GRAVITY: [&[&str]; 3] = [
+    &[],
+    &[
+        "payload",
+        "theta0[2]",
+        "theta0[3]",
+        "m2",
+        "m3",
+        "l2",
+        "l3",
+        "lc2",
+        "lc3",
+        "g0",
+    ],
+    &["payload", "theta0[2]", "theta0[3]", "m3", "l3", "lc3", "g0"],
+];
 
 /// The valve commands in, the state and link torques out (the Real inputs and outputs).
 pub const PORTS: &[Var] = &[
@@ -78,59 +94,14 @@ pub const PORTS: &[Var] = &[
         .unit("Pa")
         .display("bar")
         .about("Load pressure P_L, joint {i}")
-        .depends_each(&[
-            &["theta0[1]", "Dm", "G", "Gn", "ng"],
-            &[
-                "payload",
-                "theta0[2]",
-                "theta0[3]",
-                "m2",
-                "m3",
-                "l2",
-                "l3",
-                "lc2",
-                "lc3",
-                "g0",
-                "Dm",
-                "G",
-                "Gn",
-                "ng",
-            ],
-            &[
-                "payload",
-                "theta0[2]",
-                "theta0[3]",
-                "m3",
-                "l3",
-                "lc3",
-                "g0",
-                "Dm",
-                "G",
-                "Gn",
-                "ng",
-            ],
-        ]),
+        .depends_each(&GRAVITY)
+        .depends(&["theta0[{i}]", "Dm", "G", "Gn", "ng"]),
     real("tau", 29)
         .joints()
         .output()
         .unit("N.m")
         .about("Link-side joint torque T = M(theta) theta'' + c + g, joint {i}")
-        .depends_each(&[
-            &[],
-            &[
-                "payload",
-                "theta0[2]",
-                "theta0[3]",
-                "m2",
-                "m3",
-                "l2",
-                "l3",
-                "lc2",
-                "lc3",
-                "g0",
-            ],
-            &["payload", "theta0[2]", "theta0[3]", "m3", "l3", "lc3", "g0"],
-        ]),
+        .depends_each(&GRAVITY),
 ];
 
 const PARAMETERS: &[Var] = &[
@@ -158,9 +129,6 @@ pub const FLAGS: &[Var] = &[
     boolean("pressure_saturated", 404)
         .joints().output().discrete().reads("pressure_saturated")
         .about("True while joint {i}'s load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)")
-        .depends_each(&[
-            &["u[1]", "theta0[1]", "Dm", "G", "Gn", "ng", "Ps"],
-            &["u[2]", "payload", "theta0[2]", "theta0[3]", "m2", "m3", "l2", "l3", "lc2", "lc3", "g0", "Dm", "G", "Gn", "ng", "Ps"],
-            &["u[3]", "payload", "theta0[2]", "theta0[3]", "m3", "l3", "lc3", "g0", "Dm", "G", "Gn", "ng", "Ps"],
-        ]),
+        .depends_each(&GRAVITY)
+        .depends(&["u[{i}]", "theta0[{i}]", "Dm", "G", "Gn", "ng", "Ps"]),
 ];

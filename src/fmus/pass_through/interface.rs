@@ -2,21 +2,21 @@
 //! FMUs' inputs and outputs, declared there, with no initial dependencies here, and the few
 //! parameters the pass-throughs accept.
 
-use crate::fmi::declare::{enumeration, real, Fmu, Part};
+use crate::fmi::declare::{enumeration, real, Fmu, Logs, Part};
 use crate::fmus::hydraulic_manipulator::interface as plant;
 use crate::fmus::pismc_controller::interface as controller;
+
+/// A pass-through logs no warnings and no events.
+const QUIET: Logs = Logs {
+    warnings: "Warnings (the pass-through issues none)",
+    events: "Events (the pass-through issues none)",
+};
 
 pub const PLANT: Fmu = Fmu {
     model_identifier: "PassThroughPlant",
     description: "Benchmark floor: a trivial pass-through with the HydraulicManipulator's inputs, outputs and payload parameter (same names, value references and types). doStep copies the held inputs u[i] into every Real output of joint i; the Boolean outputs stay false. It does no physics: a master driving it measures the importer's own cost per call.",
     io_field: "io",
-    log_categories: &[
-        ("logStatusError", "Errors: always reported"),
-        ("logStatusWarning", "Warnings (the pass-through issues none)"),
-        ("logStatusDiscard", "Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"),
-        ("logEvents", "Events (the pass-through issues none)"),
-        ("logCalls", "Every FMI call with its arguments"),
-    ],
+    logs: QUIET,
     default_experiment: (0.0, 4.0, 1e-4),
     variables: &[
         Part::Independent(plant::PORTS),
@@ -35,13 +35,7 @@ pub const CONTROLLER: Fmu = Fmu {
     model_identifier: "PassThroughController",
     description: "Benchmark floor: a trivial pass-through with the PismcController's inputs, outputs and the law and u_max parameters (same names, value references and types). doStep copies the inputs theta_m[i], omega_m[i], alpha_m[i] into u[i], sigma[i], theta_d[i] and theta_m[i] into e[i]. It does no control: a master driving it measures the importer's own cost per call.",
     io_field: "io",
-    log_categories: &[
-        ("logStatusError", "Errors: always reported"),
-        ("logStatusWarning", "Warnings (the pass-through issues none)"),
-        ("logStatusDiscard", "Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"),
-        ("logEvents", "Events (the pass-through issues none)"),
-        ("logCalls", "Every FMI call"),
-    ],
+    logs: QUIET,
     default_experiment: (0.0, 4.0, 1e-4),
     variables: &[
         Part::Independent(controller::PORTS),

@@ -2,7 +2,7 @@
 //! generates the modelDescription XML and the typed access from it; see [`crate::fmi::declare`]).
 //! Its inputs and outputs are [`PORTS`], shared with the pass-through controller.
 
-use crate::fmi::declare::{boolean, enumeration, real, Enumeration, Fmu, Part, Shared, Var};
+use crate::fmi::declare::{boolean, enumeration, real, Enumeration, Fmu, Logs, Part, Shared, Var};
 use crate::fmus::plant_parameters::PHYSICAL;
 use core::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
@@ -10,13 +10,10 @@ pub const INTERFACE: Fmu = Fmu {
     model_identifier: "PismcController",
     description: "Proportional-Integral Sliding Mode Control of the hydraulic 3-DOF arm with the chattering-free continuous switching function, and the Independent Joint Control baseline. Sampled-data: each doStep(t_k, h) samples the inputs at t_k, computes u_k and holds it over [t_k, t_k+h]; outputs do not depend directly on inputs. Couple controller first, then plant (Gauss-Seidel): set the controller's inputs from the plant's outputs at t_k, step the controller, pass u to the plant, step the plant. A Jacobi master adds one sample of delay.",
     io_field: "io",
-    log_categories: &[
-        ("logStatusError", "Errors: always reported"),
-        ("logStatusWarning", "Warnings: gamma below the certificate's bounds, command at the valve limit"),
-        ("logStatusDiscard", "Declined requests (fmi2Discard): a step or a status query the FMU cannot answer to its accuracy"),
-        ("logEvents", "Design results at initialization"),
-        ("logCalls", "Every FMI call"),
-    ],
+    logs: Logs {
+        warnings: "Warnings: gamma below the certificate's bounds, command at the valve limit",
+        events: "Design results at initialization",
+    },
     default_experiment: (0.0, 4.0, 1e-4),
     variables: &[
         Part::Vars(PORTS),
