@@ -78,3 +78,28 @@ def test_numpy_reference_sees_a_parameter_error(fmus):
     rel = np.abs(a.theta - b.theta).max(axis=0) / np.abs(a.theta).max(axis=0)
     assert rel.max() > 100 * THETA_REL
     assert math.isfinite(rel.max())
+
+
+def test_the_fmus_declared_starts_are_the_numpy_reference_s_reading_of_model_md():
+    """The §5–§7 defaults are declared once for the FMUs (src/fmus/plant_parameters.rs and the
+    controller's interface.rs); the numpy reference took its own from MODEL.md. Both XMLs must
+    carry exactly those numbers, the plant's parameters in both FMUs."""
+    from pathlib import Path
+
+    from hydro_pismc.model_description import parse
+
+    repo = Path(__file__).resolve().parents[2]
+    plant = parse(repo / "modelDescription" / "HydraulicManipulator.xml")
+    ctrl = parse(repo / "modelDescription" / "PismcController.xml")
+    for md in (plant, ctrl):
+        physical = [v.name for v in md.variables if v.name in nr.PLANT_DEFAULTS]
+        assert sorted(physical) == sorted(nr.PLANT_DEFAULTS), md.model_identifier
+        for name, value in nr.PLANT_DEFAULTS.items():
+            assert float(md.variable(name).start) == value, (md.model_identifier, name)
+    for name, value in nr.CONTROLLER_DEFAULTS.items():
+        values = value if isinstance(value, tuple) else (value,)
+        names = [f"{name}[{i + 1}]" for i in range(len(values))] if isinstance(value, tuple) else [name]
+        for n, v in zip(names, values):
+            start = ctrl.variable(n).start
+            got = (start == "true") if isinstance(v, bool) else float(start)
+            assert got == v, n
