@@ -12,6 +12,8 @@ echo "[test] cargo fmt --check"
 cargo fmt --all --check
 echo "[test] cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
+echo "[test] cargo doc"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p hydro_pismc -q
 # Package before cargo test: tests/importer_fmi_crate.rs loads dist/*.fmu (and fails without).
 echo "[test] package the FMUs"
 "$HP" package --out dist

@@ -10,7 +10,7 @@
 //!   instances have another type (the probability that a foreign token matches a live one is
 //!   below 2⁻³⁹ per call);
 //! - a call on an instance that is already inside a call, from another thread or re-entered from
-//!   the host's logger callback, finds the mutex taken and is refused ([`Busy`]) instead of
+//!   the host's logger callback, finds the mutex taken and is refused ([`Refusal::Busy`]) instead of
 //!   racing;
 //! - fmi2FreeInstance on a busy instance is deferred: the call in progress frees it when it
 //!   returns, so the memory it is using stays valid and no instance is freed twice.

@@ -67,7 +67,7 @@ impl PoseTrig {
     }
 
     /// sin and cos at link angles θ near these: sin(a + δ) = sin a cos δ + cos a sin δ (and cos
-    /// likewise) with cos δ and sin δ from their series, for |δ| ≤ [`NEAR`]; the RK4 stages of a
+    /// likewise) with cos δ and sin δ from their series, for |δ| ≤ 1/64; the RK4 stages of a
     /// sub-step lie a few 1e-4 rad from its start. Within a few ulp of [`PoseTrig::of`], at a
     /// fraction of its cost; an angle farther away gets its own sin and cos.
     pub fn near(&self, theta: &Vector3<f64>) -> Self {

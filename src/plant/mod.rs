@@ -33,5 +33,6 @@ pub use integrator::{integrate, integrate_controlled, rk4_step, substep_count, E
 pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};
 pub use simulator::{
     substep_budget, Plant, PlantError, PreparedStep, StepControl, StepReport, Stepped,
+    MAX_SUBSTEP_BUDGET, MIN_SUBSTEP_BUDGET, SUBSTEPS_PER_SECOND,
 };
 pub use state::PlantState;
