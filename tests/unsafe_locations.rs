@@ -297,7 +297,7 @@ fn crate_root(file: &str) -> String {
         );
         file.to_string()
     } else if file.starts_with("runner/src/") {
-        "runner/src/main.rs".into()
+        "runner/src/lib.rs".into()
     } else if file.starts_with("src/") {
         "src/lib.rs".into()
     } else if let Some(rest) = file.strip_prefix("fmus/") {

@@ -1,35 +1,203 @@
-//! The closed loop of `hydro_pismc.cosim.run` with the same call pattern (exact grid t_k = k·h;
-//! Gauss–Seidel controller first, or Jacobi), the same logged signals, the same metrics as
-//! `cosim.metrics` and the same CSV as `cosim.write_csv`.
+//! The one closed-loop master of the Rust code: the native runner, the Rust tests and the benches
+//! drive their FMU instances through it, with the call pattern of `hydro_pismc.cosim.run` (exact
+//! grid t_k = k·h; Gauss–Seidel controller first, or Jacobi). Here too: the logged signals of
+//! `cosim.run`, the metrics of `cosim.metrics` and the CSV of `cosim.write_csv`.
 
 use std::io::Write;
-use std::sync::Arc;
-use std::time::Instant;
 
-use crate::fmu::{Fmu, Instance};
-
-pub const LAWS: [(&str, i32); 3] = [("pismc_continuous", 1), ("pismc_sign", 2), ("ijc", 3)];
+/// An FMU instance (Co-Simulation, initialized) as the master drives it: reals in and out by
+/// value reference, and steps. The runner's importer implements it, the tests and benches an
+/// adapter of the in-process FMI layer.
+pub trait Slave {
+    type Error;
+    /// fmi2GetReal: one value per reference.
+    fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), Self::Error>;
+    /// fmi2SetReal: one value per reference.
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Self::Error>;
+    /// fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true).
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), Self::Error>;
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Master {
+    /// At t_k: the controller's inputs from the plant's outputs, the controller steps, its
+    /// command goes to the plant, the plant steps.
     GaussSeidel,
+    /// Both step on the outputs of t_k, then the command goes to the plant (one sample more
+    /// delay: the plant steps on u_{k-1}).
     Jacobi,
 }
 
+/// The master of one coupling: every step reads NY plant outputs, of which the first NX go to
+/// the controller's NX inputs, and NC controller outputs, of which the first NU go to the
+/// plant's NU inputs. The counts are constants, so the exchange compiles to fixed-size copies.
 #[derive(Clone, Debug)]
-pub struct Scenario {
-    pub law: String,
-    pub payload: f64,
-    pub h: f64,
-    pub t_end: f64,
+pub struct ClosedLoop<const NY: usize, const NX: usize, const NC: usize, const NU: usize> {
     pub master: Master,
-    /// Start values by name, as text (typed by the XML).
-    pub plant: Vec<(String, String)>,
-    pub controller: Vec<(String, String)>,
+    pub h: f64,
+    pub plant_out: [u32; NY],
+    pub ctrl_in: [u32; NX],
+    pub ctrl_out: [u32; NC],
+    pub plant_in: [u32; NU],
 }
 
-/// Per sample k: the plant's outputs at t_k (θm, ωm, αm, θ, p_L) and the controller's of
-/// sample k (u, σ, θd, e): the rows `cosim.run` logs.
+/// Value references of `names`, looked up by `vr`.
+pub fn vrs<const N: usize>(
+    names: [&str; N],
+    vr: impl Fn(&str) -> Result<u32, String>,
+) -> Result<[u32; N], String> {
+    let mut out = [0; N];
+    for (o, n) in out.iter_mut().zip(names) {
+        *o = vr(n)?;
+    }
+    Ok(out)
+}
+
+impl<const NY: usize, const NX: usize, const NC: usize, const NU: usize>
+    ClosedLoop<NY, NX, NC, NU>
+{
+    /// Communication step k, from t_k = k·h to t_k + h: the plant's outputs at t_k are left in
+    /// `plant_row`, the controller's of sample k in `ctrl_row`.
+    #[inline]
+    pub fn step<P, C>(
+        &self,
+        plant: &mut P,
+        ctrl: &mut C,
+        k: usize,
+        plant_row: &mut [f64; NY],
+        ctrl_row: &mut [f64; NC],
+    ) -> Result<(), P::Error>
+    where
+        P: Slave,
+        C: Slave<Error = P::Error>,
+    {
+        const { assert!(NX <= NY && NU <= NC) };
+        let h = self.h;
+        let t = k as f64 * h;
+        plant.get_reals(&self.plant_out, plant_row)?;
+        ctrl.set_reals(&self.ctrl_in, &plant_row[..NX])?;
+        ctrl.do_step(t, h)?;
+        match self.master {
+            Master::GaussSeidel => {
+                ctrl.get_reals(&self.ctrl_out, ctrl_row)?;
+                plant.set_reals(&self.plant_in, &ctrl_row[..NU])?;
+                plant.do_step(t, h)
+            }
+            Master::Jacobi => {
+                // The plant still holds u_{k-1}.
+                plant.do_step(t, h)?;
+                ctrl.get_reals(&self.ctrl_out, ctrl_row)?;
+                plant.set_reals(&self.plant_in, &ctrl_row[..NU])
+            }
+        }
+    }
+
+    /// Steps 0, 1, … (one per row pair), each step's outputs left in its rows.
+    pub fn run<P, C>(
+        &self,
+        plant: &mut P,
+        ctrl: &mut C,
+        plant_log: &mut [[f64; NY]],
+        ctrl_log: &mut [[f64; NC]],
+    ) -> Result<(), P::Error>
+    where
+        P: Slave,
+        C: Slave<Error = P::Error>,
+    {
+        assert_eq!(plant_log.len(), ctrl_log.len(), "one row of each per step");
+        for (k, (py, cy)) in plant_log.iter_mut().zip(ctrl_log).enumerate() {
+            self.step(plant, ctrl, k, py, cy)?;
+        }
+        Ok(())
+    }
+}
+
+/// The plant's state outputs, which are the controller's inputs.
+pub const STATE: [&str; 9] = [
+    "theta_m[1]",
+    "theta_m[2]",
+    "theta_m[3]",
+    "omega_m[1]",
+    "omega_m[2]",
+    "omega_m[3]",
+    "alpha_m[1]",
+    "alpha_m[2]",
+    "alpha_m[3]",
+];
+/// The command: the controller's first outputs, the plant's inputs.
+pub const U: [&str; 3] = ["u[1]", "u[2]", "u[3]"];
+/// The plant's outputs `cosim.run` logs: the state, θ, p_L.
+pub const PLANT_LOGGED: [&str; 15] = [
+    "theta_m[1]",
+    "theta_m[2]",
+    "theta_m[3]",
+    "omega_m[1]",
+    "omega_m[2]",
+    "omega_m[3]",
+    "alpha_m[1]",
+    "alpha_m[2]",
+    "alpha_m[3]",
+    "theta[1]",
+    "theta[2]",
+    "theta[3]",
+    "p_L[1]",
+    "p_L[2]",
+    "p_L[3]",
+];
+/// The controller's outputs `cosim.run` logs: u, σ, θd, e.
+pub const CTRL_LOGGED: [&str; 12] = [
+    "u[1]",
+    "u[2]",
+    "u[3]",
+    "sigma[1]",
+    "sigma[2]",
+    "sigma[3]",
+    "theta_d[1]",
+    "theta_d[2]",
+    "theta_d[3]",
+    "e[1]",
+    "e[2]",
+    "e[3]",
+];
+
+/// The coupling of `cosim.run`: the logged outputs read, the state and the command exchanged.
+pub type Cosim = ClosedLoop<15, 9, 12, 3>;
+
+impl Cosim {
+    /// `plant_vr` and `ctrl_vr` give each side's value reference of a Real variable by name.
+    pub fn cosim(
+        master: Master,
+        h: f64,
+        plant_vr: impl Fn(&str) -> Result<u32, String>,
+        ctrl_vr: impl Fn(&str) -> Result<u32, String>,
+    ) -> Result<Self, String> {
+        Ok(ClosedLoop {
+            master,
+            h,
+            plant_out: vrs(PLANT_LOGGED, &plant_vr)?,
+            ctrl_in: vrs(STATE, &ctrl_vr)?,
+            ctrl_out: vrs(CTRL_LOGGED, &ctrl_vr)?,
+            plant_in: vrs(U, &plant_vr)?,
+        })
+    }
+
+    /// The whole run into `trace` (its rows set the number of steps).
+    pub fn record<P, C>(
+        &self,
+        plant: &mut P,
+        ctrl: &mut C,
+        trace: &mut Trace,
+    ) -> Result<(), P::Error>
+    where
+        P: Slave,
+        C: Slave<Error = P::Error>,
+    {
+        self.run(plant, ctrl, &mut trace.plant, &mut trace.ctrl)
+    }
+}
+
+/// Per sample k: the plant's outputs at t_k ([`PLANT_LOGGED`]) and the controller's of sample k
+/// ([`CTRL_LOGGED`]): the rows `cosim.run` logs.
 pub struct Trace {
     pub h: f64,
     pub t_end: f64,
@@ -38,106 +206,21 @@ pub struct Trace {
     pub ctrl: Vec<[f64; 12]>,
 }
 
-pub struct Timing {
-    /// fmi2Instantiate, start values, setup and initialization of both (the controller designs
-    /// itself here).
-    pub init_s: f64,
-    /// The stepping loop alone.
-    pub loop_s: f64,
-}
-
-fn indexed(bases: &[&str]) -> Vec<String> {
-    bases
-        .iter()
-        .flat_map(|b| (1..=3).map(move |i| format!("{b}[{i}]")))
-        .collect()
-}
-
-pub fn run(
-    plant_fmu: &Arc<Fmu>,
-    ctrl_fmu: &Arc<Fmu>,
-    sc: &Scenario,
-) -> Result<(Trace, Timing), String> {
-    let law = LAWS
-        .iter()
-        .find(|(n, _)| *n == sc.law)
-        .ok_or_else(|| {
-            format!(
-                "law must be one of pismc_continuous, pismc_sign, ijc, not {:?}",
-                sc.law
-            )
-        })?
-        .1;
-    if !(sc.h > 0.0 && sc.h.is_finite() && sc.t_end >= 0.0 && sc.t_end.is_finite()) {
-        return Err(format!(
-            "h = {} and t_end = {} must be positive and finite",
-            sc.h, sc.t_end
-        ));
-    }
-    let n = (sc.t_end / sc.h).round() as usize;
-    let started = Instant::now();
-    let mut plant = Instance::new(plant_fmu, "plant")?;
-    let mut ctrl = Instance::new(ctrl_fmu, "controller")?;
-    plant.set_by_name("payload", &format!("{:?}", sc.payload))?;
-    for (k, v) in &sc.plant {
-        plant.set_by_name(k, v)?;
-    }
-    ctrl.set_by_name("law", &law.to_string())?;
-    for (k, v) in &sc.controller {
-        ctrl.set_by_name(k, v)?;
-    }
-    plant.initialize(0.0)?;
-    ctrl.initialize(0.0)?;
-    let u_max = ctrl.get_real_by_name("u_max")?;
-
-    let state = indexed(&["theta_m", "omega_m", "alpha_m"]);
-    let plant_out = plant.real_vrs(&indexed(&["theta_m", "omega_m", "alpha_m", "theta", "p_L"]))?;
-    let ctrl_in = ctrl.real_vrs(&state)?;
-    let ctrl_out = ctrl.real_vrs(&indexed(&["u", "sigma", "theta_d", "e"]))?;
-    let plant_in = plant.real_vrs(&indexed(&["u"]))?;
-    // NaN-filled, which also touches every page now: a zero-filled buffer would come from
-    // calloc as untouched pages, and the kernel's first-touch faults (≈ 2,000 for these 8.6 MB)
-    // would land inside the timed loop. `cosim.run` fills its logs the same way, so the two
-    // loop times compare like with like.
-    let mut log_plant = vec![[f64::NAN; 15]; n];
-    let mut log_ctrl = vec![[f64::NAN; 12]; n];
-    let init_s = started.elapsed().as_secs_f64();
-
-    let started = Instant::now();
-    let h = sc.h;
-    for k in 0..n {
-        let t = k as f64 * h;
-        let (py, cy) = (&mut log_plant[k], &mut log_ctrl[k]);
-        plant.get_reals(&plant_out, py)?;
-        match sc.master {
-            Master::GaussSeidel => {
-                ctrl.set_reals(&ctrl_in, &py[..9])?;
-                ctrl.do_step(t, h)?;
-                ctrl.get_reals(&ctrl_out, cy)?;
-                plant.set_reals(&plant_in, &cy[..3])?;
-                plant.do_step(t, h)?;
-            }
-            Master::Jacobi => {
-                // Both step on the outputs of t_k: the plant still holds u_{k-1}.
-                ctrl.set_reals(&ctrl_in, &py[..9])?;
-                ctrl.do_step(t, h)?;
-                plant.do_step(t, h)?;
-                ctrl.get_reals(&ctrl_out, cy)?;
-                plant.set_reals(&plant_in, &cy[..3])?;
-            }
-        }
-    }
-    let loop_s = started.elapsed().as_secs_f64();
-    Ok((
+impl Trace {
+    /// round(t_end / h) rows, NaN-filled, which also touches every page now: a zero-filled
+    /// buffer would come from calloc as untouched pages, and the kernel's first-touch faults
+    /// (≈ 2,000 for these 8.6 MB at 4 s and h = 1e-4) would land inside a timed loop. `cosim.run`
+    /// fills its logs the same way, so the two loop times compare like with like.
+    pub fn nan_filled(h: f64, t_end: f64, u_max: f64) -> Trace {
+        let n = (t_end / h).round() as usize;
         Trace {
             h,
-            t_end: sc.t_end,
+            t_end,
             u_max,
-            plant: log_plant,
-            ctrl: log_ctrl,
-        },
-        Timing { init_s, loop_s },
-    ))
+            plant: vec![[f64::NAN; 15]; n],
+            ctrl: vec![[f64::NAN; 12]; n],
+        }
+    }
 }
 
 /// Radians to degrees as numpy's `degrees` computes it (`x * (180 / π)`, the quotient rounded

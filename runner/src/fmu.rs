@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use fmi_sys::fmi2::{self as c, Fmi2Binding};
 
+use crate::closed_loop::Slave;
 use crate::model_description::{ModelDescription, ValueType};
 
 /// A directory holding an extracted FMU; removed on drop when the runner made it.
@@ -186,18 +187,13 @@ impl Instance {
         })
     }
 
-    /// Value references of the named variables (all of type Real).
-    pub fn real_vrs(&self, names: &[String]) -> Result<Vec<u32>, String> {
-        names
-            .iter()
-            .map(|n| {
-                let v = self.fmu.md.variable(n)?;
-                if v.value_type != ValueType::Real {
-                    return Err(format!("{n} is not a Real"));
-                }
-                Ok(v.value_reference)
-            })
-            .collect()
+    /// The value reference of the named variable, which must be a Real.
+    pub fn real_vr(&self, name: &str) -> Result<u32, String> {
+        let v = self.fmu.md.variable(name)?;
+        if v.value_type != ValueType::Real {
+            return Err(format!("{name} is not a Real"));
+        }
+        Ok(v.value_reference)
     }
 
     /// Sets a variable by name from its text (Real, Integer/Enumeration or Boolean).
@@ -245,7 +241,7 @@ impl Instance {
     }
 
     pub fn get_real_by_name(&self, name: &str) -> Result<f64, String> {
-        let vr = self.real_vrs(&[name.to_string()])?;
+        let vr = [self.real_vr(name)?];
         let mut x = [0.0];
         self.get_reals(&vr, &mut x)?;
         Ok(x[0])
@@ -310,6 +306,22 @@ impl Instance {
             return Ok(()); // the hot path: no message is formatted
         }
         check(s, &format!("fmi2DoStep(t = {t}, h = {h})"), &self.name)
+    }
+}
+
+impl Slave for Instance {
+    type Error = String;
+    #[inline]
+    fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+        Instance::get_reals(self, vrs, values)
+    }
+    #[inline]
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        Instance::set_reals(self, vrs, values)
+    }
+    #[inline]
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        Instance::do_step(self, t, h)
     }
 }
 

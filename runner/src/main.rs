@@ -16,24 +16,16 @@
 //! options above, whitespace-separated); it prints one JSON object per line: the scenario's
 //! metrics and timings, or `"ok": false` and the error. The sweep tool drives it this way.
 //!
-//! Its `unsafe` is in `fmu.rs` only: loading the binary and calling the fmi2* functions through
-//! fmi-sys's `Fmi2Binding` (README, "Where `unsafe` lives").
-
-#![deny(unsafe_op_in_unsafe_fn)]
-#![deny(clippy::undocumented_unsafe_blocks)]
-#![deny(clippy::multiple_unsafe_ops_per_block)]
-
-mod closed_loop;
-mod fmu;
-mod model_description;
+//! The closed loop, the importer and the scenario are the library's (src/lib.rs).
 
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
-use closed_loop::{Master, Metrics, Scenario, Timing};
-use fmu::Fmu;
+use hydro_pismc_runner::closed_loop::{self, Master, Metrics};
+use hydro_pismc_runner::fmu::{self, Fmu};
+use hydro_pismc_runner::scenario::{self, Scenario, Timing};
 
 const USAGE: &str = "usage: hydro-pismc-run [--plant FMU] [--controller FMU] [--law pismc_continuous|pismc_sign|ijc] \
 [--payload KG] [--h S] [--t-end S] [--master gauss-seidel|jacobi] [--set-plant NAME=VALUE]... \
@@ -184,7 +176,7 @@ fn single(opts: &Options) -> Result<(), String> {
     let mut timings: Vec<Timing> = Vec::with_capacity(opts.repeat);
     let mut last = None;
     for _ in 0..opts.repeat {
-        let (trace, timing) = closed_loop::run(&plant, &ctrl, &opts.scenario)?;
+        let (trace, timing) = scenario::run(&plant, &ctrl, &opts.scenario)?;
         timings.push(timing);
         last = Some(trace);
     }
@@ -265,7 +257,7 @@ fn batch(opts: &Options) -> Result<(), String> {
             batch: false,
         };
         let result = parse_into(&mut one, &args, true)
-            .and_then(|_| closed_loop::run(&plant, &ctrl, &one.scenario));
+            .and_then(|_| scenario::run(&plant, &ctrl, &one.scenario));
         let text = match result {
             Ok((trace, t)) => format!(
                 "{{\"ok\": true, {}, \"steps\": {}, \"init_s\": {}, \"loop_s\": {}}}",

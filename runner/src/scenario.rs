@@ -1,0 +1,75 @@
+//! One closed-loop run of the runner: the scenario of `hydro-pismc cosim` (law, payload, h,
+//! t_end, master, start values by name) on two loaded FMUs, through the shared master.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use crate::closed_loop::{Cosim, Master, Trace};
+use crate::fmu::{Fmu, Instance};
+
+pub const LAWS: [(&str, i32); 3] = [("pismc_continuous", 1), ("pismc_sign", 2), ("ijc", 3)];
+
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    pub law: String,
+    pub payload: f64,
+    pub h: f64,
+    pub t_end: f64,
+    pub master: Master,
+    /// Start values by name, as text (typed by the XML).
+    pub plant: Vec<(String, String)>,
+    pub controller: Vec<(String, String)>,
+}
+
+pub struct Timing {
+    /// fmi2Instantiate, start values, setup and initialization of both (the controller designs
+    /// itself here).
+    pub init_s: f64,
+    /// The stepping loop alone.
+    pub loop_s: f64,
+}
+
+pub fn run(
+    plant_fmu: &Arc<Fmu>,
+    ctrl_fmu: &Arc<Fmu>,
+    sc: &Scenario,
+) -> Result<(Trace, Timing), String> {
+    let law = LAWS
+        .iter()
+        .find(|(n, _)| *n == sc.law)
+        .ok_or_else(|| {
+            format!(
+                "law must be one of pismc_continuous, pismc_sign, ijc, not {:?}",
+                sc.law
+            )
+        })?
+        .1;
+    if !(sc.h > 0.0 && sc.h.is_finite() && sc.t_end >= 0.0 && sc.t_end.is_finite()) {
+        return Err(format!(
+            "h = {} and t_end = {} must be positive and finite",
+            sc.h, sc.t_end
+        ));
+    }
+    let started = Instant::now();
+    let mut plant = Instance::new(plant_fmu, "plant")?;
+    let mut ctrl = Instance::new(ctrl_fmu, "controller")?;
+    plant.set_by_name("payload", &format!("{:?}", sc.payload))?;
+    for (k, v) in &sc.plant {
+        plant.set_by_name(k, v)?;
+    }
+    ctrl.set_by_name("law", &law.to_string())?;
+    for (k, v) in &sc.controller {
+        ctrl.set_by_name(k, v)?;
+    }
+    plant.initialize(0.0)?;
+    ctrl.initialize(0.0)?;
+    let u_max = ctrl.get_real_by_name("u_max")?;
+    let closed_loop = Cosim::cosim(sc.master, sc.h, |n| plant.real_vr(n), |n| ctrl.real_vr(n))?;
+    let mut trace = Trace::nan_filled(sc.h, sc.t_end, u_max);
+    let init_s = started.elapsed().as_secs_f64();
+
+    let started = Instant::now();
+    closed_loop.record(&mut plant, &mut ctrl, &mut trace)?;
+    let loop_s = started.elapsed().as_secs_f64();
+    Ok((trace, Timing { init_s, loop_s }))
+}
