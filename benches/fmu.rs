@@ -11,15 +11,15 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use hydro_pismc::fmus::HydraulicManipulator;
 
 fn bench(c: &mut Criterion) {
-    let h = 1e-4;
+    let h = common::H;
     // Warm both up into the middle of the move so every term is live.
     let mut warm = Loop::new(10.0);
     for k in 0..10_000 {
-        warm.step(k, h);
+        warm.step(k);
     }
     let t = 10_000.0 * h;
 
-    let plant = copy(&warm.plant);
+    let plant = copy(&warm.plant.0);
     c.bench_function("HydraulicManipulator doStep (h = 1e-4)", |b| {
         b.iter_batched_ref(
             || copy(&plant),
@@ -52,7 +52,7 @@ fn bench(c: &mut Criterion) {
             total
         })
     });
-    let ctrl = copy(&warm.ctrl);
+    let ctrl = copy(&warm.ctrl.0);
     c.bench_function("PismcController doStep (continuous law)", |b| {
         b.iter_batched_ref(
             || copy(&ctrl),
@@ -68,7 +68,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| plant.get_reals(black_box(&outputs), &mut out).unwrap())
     });
     let mut ctrl_in = copy(&ctrl);
-    let (x_in, x) = (warm.x_in.clone(), [0.01; 9]);
+    let (x_in, x) = (warm.coupling.ctrl_in, [0.01; 9]);
     c.bench_function("PismcController fmi2SetReal (9 inputs)", |b| {
         b.iter(|| ctrl_in.set_reals(black_box(&x_in), black_box(&x)).unwrap())
     });
@@ -79,7 +79,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut l = Loop::new(10.0);
             for k in 0..40_000 {
-                l.step(k, h);
+                l.step(k);
             }
             l
         })

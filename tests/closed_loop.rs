@@ -1,90 +1,41 @@
 //! The closed loop of MODEL.md §8 in-process (both models behind the same FMI layer the binaries
-//! export, without the C ABI), checked against the reference results there.
+//! export, without the C ABI), driven by the runner's closed-loop master with the call pattern
+//! and the metrics of `cosim.run`, checked against the reference results there.
 
-use hydro_pismc::fmi::{Instance, Logger};
+mod common;
+
+use common::layer::Layer;
+use common::vr_of;
+use hydro_pismc::fmi::{FmuModel, Instance, Logger};
 use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
+use hydro_pismc_runner::closed_loop::{metrics, Cosim, Master, Metrics, Slave, Trace};
 
-fn vr<M: hydro_pismc::fmi::FmuModel>(name: &str) -> u32 {
-    M::VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .value_reference
+fn initialize<M: FmuModel>(mut i: Instance<M>) -> Layer<M> {
+    i.setup_experiment(None, 0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    Layer(i)
 }
 
-pub struct Run {
-    pub max_error_deg: [f64; 3],
-    pub final_error_deg: [f64; 3],
-    pub total_variation_per_s: [f64; 3],
-}
-
-pub fn run(law: i32, payload: f64, h: f64, t_end: f64) -> Run {
+/// Gauss–Seidel, controller first, at h for t_end: max, final |e| (deg) and TV(u)/t_f per joint.
+pub fn run(law: i32, payload: f64, h: f64, t_end: f64) -> Metrics {
     type P = HydraulicManipulator;
     type C = PismcController;
     let mut plant = Instance::<P>::new(Logger::silent());
     let mut ctrl = Instance::<C>::new(Logger::silent());
-    plant.set_reals(&[vr::<P>("payload")], &[payload]).unwrap();
-    ctrl.set_integers(&[vr::<C>("law")], &[law]).unwrap();
-    for inst in [&mut plant as &mut dyn Init, &mut ctrl] {
-        inst.init();
-    }
-    let x_out: Vec<u32> = ["theta_m", "omega_m", "alpha_m"]
-        .iter()
-        .flat_map(|b| (1..=3).map(move |i| format!("{b}[{i}]")))
-        .collect::<Vec<_>>()
-        .iter()
-        .map(|n| vr::<P>(n))
-        .collect();
-    let x_in: Vec<u32> = ["theta_m", "omega_m", "alpha_m"]
-        .iter()
-        .flat_map(|b| (1..=3).map(move |i| format!("{b}[{i}]")))
-        .collect::<Vec<_>>()
-        .iter()
-        .map(|n| vr::<C>(n))
-        .collect();
-    let u_out: Vec<u32> = (1..=3).map(|i| vr::<C>(&format!("u[{i}]"))).collect();
-    let u_in: Vec<u32> = (1..=3).map(|i| vr::<P>(&format!("u[{i}]"))).collect();
-    let e_out: Vec<u32> = (1..=3).map(|i| vr::<C>(&format!("e[{i}]"))).collect();
-    let steps = (t_end / h).round() as usize;
-    let mut x = [0.0; 9];
-    let mut u = [0.0; 3];
-    let mut u_prev: Option<[f64; 3]> = None;
-    let mut e = [0.0; 3];
-    let mut r = Run {
-        max_error_deg: [0.0; 3],
-        final_error_deg: [0.0; 3],
-        total_variation_per_s: [0.0; 3],
-    };
-    for k in 0..steps {
-        let t = k as f64 * h;
-        plant.get_reals(&x_out, &mut x).unwrap();
-        ctrl.set_reals(&x_in, &x).unwrap();
-        ctrl.do_step(t, h).unwrap();
-        ctrl.get_reals(&u_out, &mut u).unwrap();
-        ctrl.get_reals(&e_out, &mut e).unwrap();
-        for i in 0..3 {
-            r.max_error_deg[i] = r.max_error_deg[i].max(e[i].abs().to_degrees());
-            if let Some(p) = u_prev {
-                r.total_variation_per_s[i] += (u[i] - p[i]).abs() / t_end;
-            }
-        }
-        u_prev = Some(u);
-        plant.set_reals(&u_in, &u).unwrap();
-        plant.do_step(t, h).unwrap();
-    }
-    r.final_error_deg = e.map(|v| v.abs().to_degrees());
-    r
-}
-
-trait Init {
-    fn init(&mut self);
-}
-impl<M: hydro_pismc::fmi::FmuModel> Init for Instance<M> {
-    fn init(&mut self) {
-        self.setup_experiment(None, 0.0, None).unwrap();
-        self.enter_initialization_mode().unwrap();
-        self.exit_initialization_mode().unwrap();
-    }
+    plant
+        .set_reals(&[vr_of::<P>("payload")], &[payload])
+        .unwrap();
+    ctrl.set_integers(&[vr_of::<C>("law")], &[law]).unwrap();
+    let (mut plant, mut ctrl) = (initialize(plant), initialize(ctrl));
+    let mut u_max = [0.0];
+    ctrl.get_reals(&[vr_of::<C>("u_max")], &mut u_max).unwrap();
+    let closed_loop = Cosim::cosim(h, |n| Ok(vr_of::<P>(n)), |n| Ok(vr_of::<C>(n))).unwrap();
+    let mut trace = Trace::nan_filled(h, t_end, u_max[0]);
+    closed_loop
+        .record(Master::GaussSeidel, &mut plant, &mut ctrl, &mut trace)
+        .unwrap();
+    metrics(&trace)
 }
 
 #[test]
@@ -95,7 +46,7 @@ fn print_reference_table() {
             let r = run(law, payload, 1e-4, 4.0);
             println!(
                 "law {law} payload {payload}: max {:?} final {:?} TV {:?}",
-                r.max_error_deg, r.final_error_deg, r.total_variation_per_s
+                r.max_error_deg, r.final_error_deg, r.tv_u_per_s
             );
         }
     }
@@ -142,11 +93,11 @@ fn pismc_tracks_and_beats_ijc_at_both_payloads() {
             i + 1
         );
         assert!(
-            sign10.total_variation_per_s[i] >= 100.0 * cont10.total_variation_per_s[i],
+            sign10.tv_u_per_s[i] >= 100.0 * cont10.tv_u_per_s[i],
             "chattering joint {}: sign {} vs continuous {}",
             i + 1,
-            sign10.total_variation_per_s[i],
-            cont10.total_variation_per_s[i]
+            sign10.tv_u_per_s[i],
+            cont10.tv_u_per_s[i]
         );
         assert!(
             sign10.max_error_deg[i] <= 1.0,

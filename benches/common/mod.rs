@@ -3,8 +3,14 @@
 //! instructions example) uses a part of it.
 #![allow(dead_code)]
 
-use hydro_pismc::fmi::{FmuModel, Instance, Logger};
+#[path = "../../tests/common/layer.rs"]
+mod layer;
+
+pub use layer::Layer;
+
+use hydro_pismc::fmi::{Failure, FmuModel, Instance, Logger};
 use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
+use hydro_pismc_runner::closed_loop::{self, ClosedLoop, Master, Slave, STATE, U};
 
 pub fn vr<M: FmuModel>(name: &str) -> u32 {
     M::VARIABLES
@@ -44,63 +50,63 @@ pub fn copy<M: FmuModel>(i: &Instance<M>) -> Instance<M> {
     c
 }
 
-/// The closed loop of MODEL.md §8 through the FMI layer: the plant at `payload`, the controller
-/// at its defaults, Gauss–Seidel with the controller first, on the exact grid t_k = k h.
-pub struct Loop {
-    pub plant: Instance<HydraulicManipulator>,
-    pub ctrl: Instance<PismcController>,
-    pub x_out: Vec<u32>,
-    pub x_in: Vec<u32>,
-    pub u_out: Vec<u32>,
-    pub u_in: Vec<u32>,
+/// The closed loop of MODEL.md §8 through the FMI layer and the runner's master: the plant at
+/// `payload`, the controller at its defaults, Gauss–Seidel with the controller first, on the
+/// exact grid t_k = k h, h = 1e-4; the state and the command exchanged, nothing else read.
+/// `P` and `C` are the layer instances inside an adapter ([`Layer`] unless the caller wraps
+/// them).
+pub struct Loop<P = Layer<HydraulicManipulator>, C = Layer<PismcController>> {
+    pub plant: P,
+    pub ctrl: C,
+    pub coupling: ClosedLoop<9, 9, 3, 3>,
 }
+
+pub const H: f64 = 1e-4;
 
 impl Loop {
     pub fn new(payload: f64) -> Self {
-        type P = HydraulicManipulator;
-        type C = PismcController;
-        let x = ["theta_m", "omega_m", "alpha_m"];
+        Loop::around(payload, |p| p, |c| c)
+    }
+}
+
+impl<P: Slave<Error = Failure>, C: Slave<Error = Failure>> Loop<P, C> {
+    /// [`Loop::new`] with the plant and the controller each inside the caller's adapter.
+    pub fn around(
+        payload: f64,
+        plant: impl FnOnce(Layer<HydraulicManipulator>) -> P,
+        ctrl: impl FnOnce(Layer<PismcController>) -> C,
+    ) -> Self {
+        type Pl = HydraulicManipulator;
+        type Co = PismcController;
+        let pvr = |n: &str| Ok(vr::<Pl>(n));
+        let cvr = |n: &str| Ok(vr::<Co>(n));
         Loop {
-            plant: initialized::<P>(&[("payload", payload)]),
-            ctrl: initialized::<C>(&[]),
-            x_out: vrs::<P>(&x),
-            x_in: vrs::<C>(&x),
-            u_out: vrs::<C>(&["u"]),
-            u_in: vrs::<P>(&["u"]),
+            plant: plant(Layer(initialized::<Pl>(&[("payload", payload)]))),
+            ctrl: ctrl(Layer(initialized::<Co>(&[]))),
+            coupling: ClosedLoop {
+                h: H,
+                plant_out: closed_loop::vrs(STATE, pvr).unwrap(),
+                ctrl_in: closed_loop::vrs(STATE, cvr).unwrap(),
+                ctrl_out: closed_loop::vrs(U, cvr).unwrap(),
+                plant_in: closed_loop::vrs(U, pvr).unwrap(),
+            },
         }
     }
 
-    /// Step k of length h.
-    pub fn step(&mut self, k: usize, h: f64) {
-        self.step_with(
-            k,
-            h,
-            |c, t, h| {
-                c.do_step(t, h).unwrap();
-            },
-            |p, t, h| {
-                p.do_step(t, h).unwrap();
-            },
-        );
-    }
-
-    /// [`Loop::step`] with each FMU's doStep made by the caller (behind a non-inlined wrapper,
-    /// for callgrind's attribution).
-    pub fn step_with(
-        &mut self,
-        k: usize,
-        h: f64,
-        ctrl_step: impl FnOnce(&mut Instance<PismcController>, f64, f64),
-        plant_step: impl FnOnce(&mut Instance<HydraulicManipulator>, f64, f64),
-    ) {
-        let t = k as f64 * h;
+    /// Step k.
+    #[inline]
+    pub fn step(&mut self, k: usize) {
         let mut x = [0.0; 9];
         let mut u = [0.0; 3];
-        self.plant.get_reals(&self.x_out, &mut x).unwrap();
-        self.ctrl.set_reals(&self.x_in, &x).unwrap();
-        ctrl_step(&mut self.ctrl, t, h);
-        self.ctrl.get_reals(&self.u_out, &mut u).unwrap();
-        self.plant.set_reals(&self.u_in, &u).unwrap();
-        plant_step(&mut self.plant, t, h);
+        self.coupling
+            .step(
+                Master::GaussSeidel,
+                &mut self.plant,
+                &mut self.ctrl,
+                k,
+                &mut x,
+                &mut u,
+            )
+            .unwrap();
     }
 }

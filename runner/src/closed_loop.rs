@@ -28,12 +28,13 @@ pub enum Master {
     Jacobi,
 }
 
-/// The master of one coupling: every step reads NY plant outputs, of which the first NX go to
-/// the controller's NX inputs, and NC controller outputs, of which the first NU go to the
-/// plant's NU inputs. The counts are constants, so the exchange compiles to fixed-size copies.
+/// The master of one coupling at step size h: every step reads NY plant outputs, of which the
+/// first NX go to the controller's NX inputs, and NC controller outputs, of which the first NU go
+/// to the plant's NU inputs. The counts are constants, so the exchange compiles to fixed-size
+/// copies; the [`Master`] is an argument of each call, so a caller that names one (the benches)
+/// or a whole run ([`ClosedLoop::run`]) compiles to that ordering alone, without a branch.
 #[derive(Clone, Debug)]
 pub struct ClosedLoop<const NY: usize, const NX: usize, const NC: usize, const NU: usize> {
-    pub master: Master,
     pub h: f64,
     pub plant_out: [u32; NY],
     pub ctrl_in: [u32; NX],
@@ -61,6 +62,7 @@ impl<const NY: usize, const NX: usize, const NC: usize, const NU: usize>
     #[inline]
     pub fn step<P, C>(
         &self,
+        master: Master,
         plant: &mut P,
         ctrl: &mut C,
         k: usize,
@@ -77,7 +79,7 @@ impl<const NY: usize, const NX: usize, const NC: usize, const NU: usize>
         plant.get_reals(&self.plant_out, plant_row)?;
         ctrl.set_reals(&self.ctrl_in, &plant_row[..NX])?;
         ctrl.do_step(t, h)?;
-        match self.master {
+        match master {
             Master::GaussSeidel => {
                 ctrl.get_reals(&self.ctrl_out, ctrl_row)?;
                 plant.set_reals(&self.plant_in, &ctrl_row[..NU])?;
@@ -95,6 +97,7 @@ impl<const NY: usize, const NX: usize, const NC: usize, const NU: usize>
     /// Steps 0, 1, … (one per row pair), each step's outputs left in its rows.
     pub fn run<P, C>(
         &self,
+        master: Master,
         plant: &mut P,
         ctrl: &mut C,
         plant_log: &mut [[f64; NY]],
@@ -105,8 +108,19 @@ impl<const NY: usize, const NX: usize, const NC: usize, const NU: usize>
         C: Slave<Error = P::Error>,
     {
         assert_eq!(plant_log.len(), ctrl_log.len(), "one row of each per step");
-        for (k, (py, cy)) in plant_log.iter_mut().zip(ctrl_log).enumerate() {
-            self.step(plant, ctrl, k, py, cy)?;
+        let rows = plant_log.iter_mut().zip(ctrl_log).enumerate();
+        // One loop per ordering: the step inlined with its master a constant.
+        match master {
+            Master::GaussSeidel => {
+                for (k, (py, cy)) in rows {
+                    self.step(Master::GaussSeidel, plant, ctrl, k, py, cy)?;
+                }
+            }
+            Master::Jacobi => {
+                for (k, (py, cy)) in rows {
+                    self.step(Master::Jacobi, plant, ctrl, k, py, cy)?;
+                }
+            }
         }
         Ok(())
     }
@@ -166,13 +180,11 @@ pub type Cosim = ClosedLoop<15, 9, 12, 3>;
 impl Cosim {
     /// `plant_vr` and `ctrl_vr` give each side's value reference of a Real variable by name.
     pub fn cosim(
-        master: Master,
         h: f64,
         plant_vr: impl Fn(&str) -> Result<u32, String>,
         ctrl_vr: impl Fn(&str) -> Result<u32, String>,
     ) -> Result<Self, String> {
         Ok(ClosedLoop {
-            master,
             h,
             plant_out: vrs(PLANT_LOGGED, &plant_vr)?,
             ctrl_in: vrs(STATE, &ctrl_vr)?,
@@ -184,6 +196,7 @@ impl Cosim {
     /// The whole run into `trace` (its rows set the number of steps).
     pub fn record<P, C>(
         &self,
+        master: Master,
         plant: &mut P,
         ctrl: &mut C,
         trace: &mut Trace,
@@ -192,7 +205,7 @@ impl Cosim {
         P: Slave,
         C: Slave<Error = P::Error>,
     {
-        self.run(plant, ctrl, &mut trace.plant, &mut trace.ctrl)
+        self.run(master, plant, ctrl, &mut trace.plant, &mut trace.ctrl)
     }
 }
 

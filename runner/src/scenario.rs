@@ -64,12 +64,12 @@ pub fn run(
     plant.initialize(0.0)?;
     ctrl.initialize(0.0)?;
     let u_max = ctrl.get_real_by_name("u_max")?;
-    let closed_loop = Cosim::cosim(sc.master, sc.h, |n| plant.real_vr(n), |n| ctrl.real_vr(n))?;
+    let closed_loop = Cosim::cosim(sc.h, |n| plant.real_vr(n), |n| ctrl.real_vr(n))?;
     let mut trace = Trace::nan_filled(sc.h, sc.t_end, u_max);
     let init_s = started.elapsed().as_secs_f64();
 
     let started = Instant::now();
-    closed_loop.record(&mut plant, &mut ctrl, &mut trace)?;
+    closed_loop.record(sc.master, &mut plant, &mut ctrl, &mut trace)?;
     let loop_s = started.elapsed().as_secs_f64();
     Ok((trace, Timing { init_s, loop_s }))
 }

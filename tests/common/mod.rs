@@ -1,5 +1,9 @@
-//! What the Rust tests of the FMI layer share: a variable's value reference by name and an
-//! instance initialized through the layer.
+//! What the Rust tests of the FMI layer share: a variable's value reference by name, an instance
+//! initialized through the layer, and the layer as an instance of the shared closed-loop master.
+//! Each test crate uses a part of it.
+#![allow(dead_code)]
+
+pub mod layer;
 
 use hydro_pismc::fmi::{FmuModel, Instance, Logger};
 
