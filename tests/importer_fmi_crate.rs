@@ -1,34 +1,27 @@
 //! A third importer: the Rust `fmi` crate (crates.io, 0.8) loads both packaged FMUs from dist/
-//! (zip, modelDescription.xml parsed by its strict schema, the .so through libloading) and runs
-//! the closed loop Gauss–Seidel for 0.5 s; the result matches the same loop run in-process on
-//! the FMI layer, and an FMU state survives a serialize/deserialize round trip through it.
+//! (zip, modelDescription.xml parsed by its strict schema, the .so through libloading) and the
+//! runner's master runs the closed loop Gauss–Seidel for 0.5 s on its instances; the result
+//! matches the same loop run in-process on the FMI layer, and an FMU state survives a
+//! serialize/deserialize round trip through it.
 //!
 //! Needs `.venv/bin/hydro-pismc package --out dist` first (scripts/test.sh packages before
 //! `cargo test`); a missing dist/ is a failure, not a skip.
 
+mod common;
+
+use common::layer::Layer;
+use common::vr_of;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, Instance};
 use fmi::traits::{FmiImport, FmiStatus};
 use fmi::CS;
-use hydro_pismc::fmi::{FmuModel, Instance as LayerInstance, Logger};
+use hydro_pismc::fmi::{Instance as LayerInstance, Logger};
 use hydro_pismc::fmus::{HydraulicManipulator, PismcController};
+use hydro_pismc_runner::closed_loop::{Cosim, Master, Trace};
 use std::path::PathBuf;
 
 const H: f64 = 1e-4;
 const STEPS: usize = 5000; // 0.5 s
-const STATE: [&str; 9] = [
-    "theta_m[1]",
-    "theta_m[2]",
-    "theta_m[3]",
-    "omega_m[1]",
-    "omega_m[2]",
-    "omega_m[3]",
-    "alpha_m[1]",
-    "alpha_m[2]",
-    "alpha_m[3]",
-];
-const U: [&str; 3] = ["u[1]", "u[2]", "u[3]"];
-const E: [&str; 3] = ["e[1]", "e[2]", "e[3]"];
 
 fn packaged(name: &str) -> PathBuf {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -71,7 +64,13 @@ fn start(instance: &mut Instance<CS>, reals: &[(u32, f64)]) {
     instance.exit_initialization_mode().unwrap();
 }
 
-/// The tracking error e (rad) after each step of the closed loop through the `fmi` crate.
+/// The tracking error e (rad) of each sample of the closed loop: the shared master's cosim
+/// wiring, Gauss–Seidel (the sample's e is read after the controller's step).
+fn errors(trace: &Trace) -> Vec<[f64; 3]> {
+    trace.ctrl.iter().map(|c| [c[9], c[10], c[11]]).collect()
+}
+
+/// The closed loop through the `fmi` crate's instances (the runner's master drives them).
 fn closed_loop_through_the_fmi_crate(payload: f64) -> Vec<[f64; 3]> {
     let (pi, ci) = (
         import("HydraulicManipulator.fmu"),
@@ -83,67 +82,44 @@ fn closed_loop_through_the_fmi_crate(payload: f64) -> Vec<[f64; 3]> {
     assert_eq!(ctrl.get_types_platform(), "default");
     start(&mut plant, &[(vrs(&pi, &["payload"])[0], payload)]);
     start(&mut ctrl, &[]);
-    let (p_state, c_state) = (vrs(&pi, &STATE), vrs(&ci, &STATE));
-    let (c_u, p_u, c_e) = (vrs(&ci, &U), vrs(&pi, &U), vrs(&ci, &E));
-    let (mut x, mut u, mut e) = ([0.0; 9], [0.0; 3], [0.0; 3]);
-    let mut errors = Vec::with_capacity(STEPS);
-    for k in 0..STEPS {
-        let t = k as f64 * H;
-        plant.get_real(&p_state, &mut x).unwrap();
-        ctrl.set_real(&c_state, &x).unwrap();
-        ctrl.do_step(t, H, true).unwrap();
-        ctrl.get_real(&c_u, &mut u).unwrap();
-        ctrl.get_real(&c_e, &mut e).unwrap();
-        plant.set_real(&p_u, &u).unwrap();
-        plant.do_step(t, H, true).unwrap();
-        errors.push(e);
-    }
+    let closed_loop =
+        Cosim::cosim(H, |n| Ok(vrs(&pi, &[n])[0]), |n| Ok(vrs(&ci, &[n])[0])).unwrap();
+    // u_max: only the metrics need it.
+    let mut trace = Trace::nan_filled(H, STEPS as f64 * H, f64::NAN);
+    assert_eq!(trace.ctrl.len(), STEPS);
+    closed_loop
+        .record(Master::GaussSeidel, &mut plant, &mut ctrl, &mut trace)
+        .unwrap();
     assert_eq!(plant.last_successful_time().unwrap(), STEPS as f64 * H);
     plant.terminate().unwrap();
     ctrl.terminate().unwrap();
-    errors
+    errors(&trace)
 }
 
 /// The same loop on the FMI layer in this process (no shared library, no importer).
 fn closed_loop_in_process(payload: f64) -> Vec<[f64; 3]> {
-    fn vr<M: FmuModel>(name: &str) -> u32 {
-        M::VARIABLES
-            .iter()
-            .find(|v| v.name == name)
-            .unwrap()
-            .value_reference
-    }
-    let mut plant = LayerInstance::<HydraulicManipulator>::new(Logger::silent());
-    let mut ctrl = LayerInstance::<PismcController>::new(Logger::silent());
+    type P = HydraulicManipulator;
+    type C = PismcController;
+    let mut plant = LayerInstance::<P>::new(Logger::silent());
+    let mut ctrl = LayerInstance::<C>::new(Logger::silent());
     plant
-        .set_reals(&[vr::<HydraulicManipulator>("payload")], &[payload])
+        .set_reals(&[vr_of::<P>("payload")], &[payload])
         .unwrap();
     plant.enter_initialization_mode().unwrap();
     plant.exit_initialization_mode().unwrap();
     ctrl.enter_initialization_mode().unwrap();
     ctrl.exit_initialization_mode().unwrap();
-    let p_state: Vec<u32> = STATE
-        .iter()
-        .map(|n| vr::<HydraulicManipulator>(n))
-        .collect();
-    let c_state: Vec<u32> = STATE.iter().map(|n| vr::<PismcController>(n)).collect();
-    let c_u: Vec<u32> = U.iter().map(|n| vr::<PismcController>(n)).collect();
-    let p_u: Vec<u32> = U.iter().map(|n| vr::<HydraulicManipulator>(n)).collect();
-    let c_e: Vec<u32> = E.iter().map(|n| vr::<PismcController>(n)).collect();
-    let (mut x, mut u, mut e) = ([0.0; 9], [0.0; 3], [0.0; 3]);
-    let mut errors = Vec::with_capacity(STEPS);
-    for k in 0..STEPS {
-        let t = k as f64 * H;
-        plant.get_reals(&p_state, &mut x).unwrap();
-        ctrl.set_reals(&c_state, &x).unwrap();
-        ctrl.do_step(t, H).unwrap();
-        ctrl.get_reals(&c_u, &mut u).unwrap();
-        ctrl.get_reals(&c_e, &mut e).unwrap();
-        plant.set_reals(&p_u, &u).unwrap();
-        plant.do_step(t, H).unwrap();
-        errors.push(e);
-    }
-    errors
+    let closed_loop = Cosim::cosim(H, |n| Ok(vr_of::<P>(n)), |n| Ok(vr_of::<C>(n))).unwrap();
+    let mut trace = Trace::nan_filled(H, STEPS as f64 * H, f64::NAN);
+    closed_loop
+        .record(
+            Master::GaussSeidel,
+            &mut Layer(plant),
+            &mut Layer(ctrl),
+            &mut trace,
+        )
+        .unwrap();
+    errors(&trace)
 }
 
 #[test]

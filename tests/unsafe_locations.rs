@@ -11,12 +11,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The files with `unsafe`, as the README lists them (here sorted).
-const UNSAFE_FILES: [&str; 4] = [
-    "benches/batches.rs",
-    "runner/src/fmu.rs",
-    "src/fmi/abi.rs",
-    "src/fmi/logging.rs",
-];
+const UNSAFE_FILES: [&str; 3] = ["benches/batches.rs", "src/fmi/abi.rs", "src/fmi/logging.rs"];
 
 /// Physics and control: plain Rust, no `unsafe` at all.
 const SAFE_DIRS: [&str; 2] = ["src/plant", "src/control"];
@@ -320,7 +315,7 @@ fn crates_with_unsafe_deny_the_lints() {
     }
     roots.sort();
     roots.dedup();
-    assert!(roots.len() >= 7, "{roots:?}");
+    assert!(roots.len() >= 6, "{roots:?}");
     for r in &roots {
         let src = read(r);
         for lint in LINTS {

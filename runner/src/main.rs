@@ -1,8 +1,8 @@
 //! hydro-pismc-run: the closed loop of `hydro-pismc cosim`, natively.
 //!
-//! Loads the packaged `.fmu` files (unzipped to a temporary directory, or extracted directories
-//! used in place) through the FMI 2.0 C ABI and runs the controller–plant loop with the same call
-//! pattern as `hydro_pismc.cosim.run`, the same metrics and the same CSV.
+//! Loads the packaged `.fmu` files (unzipped to a temporary directory; an extracted directory is
+//! copied to one) through the `fmi` crate (the FMI 2.0 C ABI) and runs the controller–plant loop
+//! with the same call pattern as `hydro_pismc.cosim.run`, the same metrics and the same CSV.
 //!
 //! ```text
 //! hydro-pismc-run [--plant dist/HydraulicManipulator.fmu] [--controller dist/PismcController.fmu]

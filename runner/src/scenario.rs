@@ -69,7 +69,7 @@ pub fn run(
     let init_s = started.elapsed().as_secs_f64();
 
     let started = Instant::now();
-    closed_loop.record(sc.master, &mut plant, &mut ctrl, &mut trace)?;
+    closed_loop.record(sc.master, &mut plant.cs, &mut ctrl.cs, &mut trace)?;
     let loop_s = started.elapsed().as_secs_f64();
     Ok((trace, Timing { init_s, loop_s }))
 }
