@@ -285,36 +285,8 @@ pub fn metrics(tr: &Trace) -> Metrics {
     m
 }
 
-/// A float as Python's `repr` writes it (shortest round trip; exponent form below 1e-4 and from
-/// 1e16 on, with a signed two-digit exponent), so the CSV is byte for byte `cosim.write_csv`'s.
-pub fn py_repr(x: f64) -> String {
-    if x.is_nan() {
-        return "nan".into();
-    }
-    if x.is_infinite() {
-        return if x > 0.0 { "inf" } else { "-inf" }.into();
-    }
-    if x == 0.0 {
-        return if x.is_sign_negative() { "-0.0" } else { "0.0" }.into();
-    }
-    let sci = format!("{x:e}"); // shortest digits, e.g. "1.2345e-5"
-    let (mantissa, exp) = sci.split_once('e').expect("{:e} has an exponent");
-    let exp: i32 = exp.parse().expect("integer exponent");
-    if (-4..16).contains(&exp) {
-        let s = format!("{x}");
-        if s.contains('.') {
-            s
-        } else {
-            s + ".0"
-        }
-    } else {
-        let sign = if exp < 0 { '-' } else { '+' };
-        format!("{mantissa}e{sign}{:02}", exp.abs())
-    }
-}
-
-/// `cosim.write_csv`: t, θ, θd, e (deg), u, σ (V), p_L (bar).
-pub fn write_csv(tr: &Trace, out: &mut dyn Write) -> std::io::Result<()> {
+/// The CSV's columns, as `cosim.write_csv` names them: t, θ, θd, e (deg), u, σ (V), p_L (bar).
+pub fn csv_header() -> Vec<String> {
     let mut header = vec!["t".to_string()];
     for base in [
         "theta_deg",
@@ -324,53 +296,91 @@ pub fn write_csv(tr: &Trace, out: &mut dyn Write) -> std::io::Result<()> {
         "sigma_V",
         "p_L_bar",
     ] {
-        for i in 1..=3 {
-            header.push(format!("{base}[{i}]"));
-        }
+        header.extend((1..=3).map(|i| format!("{base}[{i}]")));
     }
+    header
+}
+
+/// `cosim.write_csv`'s table: one row per sample ([`csv_header`]), each float in Rust's shortest
+/// round-trip form (`{:?}`), so the file holds exactly the values `cosim.write_csv` writes for
+/// the same run (its digits are Python's `repr`, which can differ in form: `1e-05` for `1e-5`).
+pub fn write_csv<W: Write>(tr: &Trace, out: W) -> csv::Result<()> {
     // Python's csv module ends rows with \r\n.
-    write!(out, "{}\r\n", header.join(","))?;
-    let mut line = String::with_capacity(512);
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::CRLF)
+        .from_writer(out);
+    w.write_record(csv_header())?;
+    let mut field = Vec::with_capacity(32);
     for (k, (p, c)) in tr.plant.iter().zip(&tr.ctrl).enumerate() {
-        line.clear();
-        line.push_str(&py_repr(k as f64 * tr.h));
-        let cols = (9..12)
-            .map(|j| deg(p[j]))
+        let cols = std::iter::once(k as f64 * tr.h)
+            .chain((9..12).map(|j| deg(p[j])))
             .chain((6..9).map(|j| deg(c[j])))
             .chain((9..12).map(|j| deg(c[j])))
             .chain((0..6).map(|j| c[j]))
             .chain((12..15).map(|j| p[j] * 1e-5));
         for v in cols {
-            line.push(',');
-            line.push_str(&py_repr(v));
+            field.clear();
+            write!(field, "{v:?}")?;
+            w.write_field(&field)?;
         }
-        line.push_str("\r\n");
-        out.write_all(line.as_bytes())?;
+        w.write_record(None::<&[u8]>)?;
     }
+    w.flush()?;
     Ok(())
 }
 
 #[cfg(test)]
 mod tests {
-    use super::py_repr;
+    use super::*;
 
+    /// Every float comes back with its bits, the header and the row count as written.
     #[test]
-    fn floats_print_as_python_repr() {
-        for (x, want) in [
-            (0.0, "0.0"),
-            (1.0, "1.0"),
-            (-2.5, "-2.5"),
-            (0.1, "0.1"),
-            (1e-4, "0.0001"),
-            (1.5e-5, "1.5e-05"),
-            (-3.2e-11, "-3.2e-11"),
-            (1e16, "1e+16"),
-            (123456789012345.6, "123456789012345.6"),
-            (2.0f64.powi(60), "1.152921504606847e+18"),
-            (1e-300, "1e-300"),
-            (0.30000000000000004, "0.30000000000000004"),
-        ] {
-            assert_eq!(py_repr(x), want, "{x:e}");
+    fn the_csv_holds_the_exact_values() {
+        let awkward = [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            0.1,
+            1e-4,
+            1.5e-5,
+            -3.2e-11,
+            1e16,
+            123456789012345.6,
+            2.0f64.powi(60),
+            1e-300,
+            0.30000000000000004,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+        ];
+        let (h, n) = (1e-4, awkward.len());
+        let mut tr = Trace::nan_filled(h, n as f64 * h, 1.0);
+        assert_eq!(tr.ctrl.len(), n);
+        for (k, &x) in awkward.iter().enumerate() {
+            tr.plant[k] = [x; 15];
+            tr.ctrl[k] = [-x; 12];
+        }
+        let mut bytes = Vec::new();
+        write_csv(&tr, &mut bytes).unwrap();
+        assert!(bytes.ends_with(b"\r\n"));
+        let mut r = csv::Reader::from_reader(&bytes[..]);
+        assert_eq!(r.headers().unwrap(), csv_header());
+        let rows: Vec<Vec<f64>> = r
+            .records()
+            .map(|rec| rec.unwrap().iter().map(|f| f.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), n);
+        for (k, (row, &x)) in rows.iter().zip(&awkward).enumerate() {
+            let want = [
+                vec![k as f64 * h],
+                vec![deg(x); 3],
+                vec![deg(-x); 6],
+                vec![-x; 6],
+                vec![x * 1e-5; 3],
+            ]
+            .concat();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(row), bits(&want), "row {k}");
         }
     }
 }

@@ -226,10 +226,7 @@ fn single(opts: &Options) -> Result<(), String> {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         }
         let file = std::fs::File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let mut w = std::io::BufWriter::new(file);
-        closed_loop::write_csv(&trace, &mut w)
-            .and_then(|_| w.flush())
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        closed_loop::write_csv(&trace, file).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     Ok(())
 }

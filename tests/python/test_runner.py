@@ -1,9 +1,10 @@
 """The native batch runner (runner/, target/release/hydro-pismc-run) against the fmpy closed loop
-(issue 5): the same binaries under the same call pattern give the same bits, so the CSVs are
-byte-identical and the metrics equal."""
+(issue 5): the same binaries under the same call pattern give the same bits, so the CSVs hold the
+same values, bit for bit, under the same header, and the metrics are equal."""
 
 from __future__ import annotations
 
+import csv
 import json
 import subprocess
 
@@ -23,6 +24,14 @@ def runner():
     subprocess.run(["cargo", "build", "--release", "-q", "-p", "hydro_pismc_runner"], cwd=REPO, check=True)
     assert RUNNER.is_file()
     return RUNNER
+
+
+def read_csv(path):
+    """The header's names and the values: the runner writes Rust's shortest round-trip digits and
+    cosim.write_csv Python's repr, the same numbers in forms that can differ (1e-5, 1e-05)."""
+    with open(path, newline="") as f:
+        header = next(csv.reader(f))
+    return header, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
 
 
 def native(runner, plant, ctrl, *args, check=True):
@@ -47,13 +56,12 @@ def test_csv_and_metrics_match_the_fmpy_loop(fmus, runner, tmp_path, scenario):
     args += [x for k, v in scenario.plant.items() for x in ("--set-plant", f"{k}={v!r}")]
     args += [x for k, v in scenario.controller.items() for x in ("--set-controller", f"{k}={v!r}")]
     out = json.loads(native(runner, plant, ctrl, *args).stdout)
-    a = (tmp_path / "fmpy.csv").read_bytes()
-    b = (tmp_path / "native.csv").read_bytes()
-    assert a.splitlines()[0] == b.splitlines()[0]  # same header
-    if a != b:  # show how far apart they are before failing
-        x = np.loadtxt(tmp_path / "fmpy.csv", delimiter=",", skiprows=1)
-        y = np.loadtxt(tmp_path / "native.csv", delimiter=",", skiprows=1)
-        pytest.fail(f"CSVs differ: shapes {x.shape} {y.shape}, max |diff| {np.abs(x - y).max() if x.shape == y.shape else '-'}")
+    header, x = read_csv(tmp_path / "fmpy.csv")
+    native_header, y = read_csv(tmp_path / "native.csv")
+    assert native_header == header
+    assert x.shape == y.shape == (len(ref.t), 19)
+    if not np.array_equal(x.view(np.int64), y.view(np.int64)):  # the same bits, -0.0 and NaN too
+        pytest.fail(f"CSVs differ: max |diff| {np.abs(x - y).max()}, {np.sum(x.view(np.int64) != y.view(np.int64))} values")
     want = metrics(ref)
     for key, values in want.items():
         assert out[key] == pytest.approx(values, rel=1e-12, abs=1e-15), key
