@@ -73,3 +73,31 @@ pub fn run(
     let loop_s = started.elapsed().as_secs_f64();
     Ok((trace, Timing { init_s, loop_s }))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::LAWS;
+
+    /// `law` is declared once with its items (src/fmus/pismc_controller/interface.rs); the XML
+    /// lists them in the variable's description as `value = name (…)`: the runner's names must
+    /// be those.
+    #[test]
+    fn the_law_names_are_the_declared_items() {
+        for xml in [
+            include_str!("../../modelDescription/PismcController.xml"),
+            include_str!("../../modelDescription/PassThroughController.xml"),
+        ] {
+            let start = xml.find("name=\"law\"").expect("a law variable");
+            let description = &xml[start..];
+            let description = &description[description.find("description=\"").expect("described")..];
+            let description = &description[..description.find("\">").expect("closed")];
+            for (name, value) in LAWS {
+                assert!(
+                    description.contains(&format!("{value} = {name} (")),
+                    "{name} = {value} is not among {description}"
+                );
+            }
+            assert_eq!(description.matches(" = ").count(), LAWS.len(), "{description}");
+        }
+    }
+}
