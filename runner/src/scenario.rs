@@ -89,7 +89,8 @@ mod tests {
         ] {
             let start = xml.find("name=\"law\"").expect("a law variable");
             let description = &xml[start..];
-            let description = &description[description.find("description=\"").expect("described")..];
+            let description =
+                &description[description.find("description=\"").expect("described")..];
             let description = &description[..description.find("\">").expect("closed")];
             for (name, value) in LAWS {
                 assert!(
@@ -97,7 +98,11 @@ mod tests {
                     "{name} = {value} is not among {description}"
                 );
             }
-            assert_eq!(description.matches(" = ").count(), LAWS.len(), "{description}");
+            assert_eq!(
+                description.matches(" = ").count(),
+                LAWS.len(),
+                "{description}"
+            );
         }
     }
 }
