@@ -2,7 +2,9 @@
 //! into elements, shared parts placed at the FMU's value references and field, `{i}` filled in,
 //! dependency names checked. Everything generated (XML and Rust) is written from this list.
 
-use crate::fmi::declare::{Access, Causality, Fmu, Initial, Part, Start, Type, Var, Variability};
+use crate::fmi::declare::{
+    Access, Causality, Dependencies, Fmu, Initial, Part, Start, Type, Var, Variability,
+};
 
 /// One `ScalarVariable`.
 pub struct Scalar {
@@ -27,8 +29,10 @@ pub struct Scalar {
     pub access: Access,
     pub path: String,
     pub then: Option<&'static str>,
-    /// For an initial unknown: the names it depends on.
+    /// For an initial unknown: the names it depends on (the direct ones included).
     pub dependencies: Option<Vec<String>>,
+    /// For an output: the inputs it depends on directly (empty: none).
+    pub direct: Vec<String>,
 }
 
 impl Scalar {
@@ -128,23 +132,34 @@ fn push(
                 Some(xs[k])
             }
         };
-        let d = v.dependencies;
-        let dependencies = match (d.unknown, keep_dependencies) {
+        let names = |d: &Dependencies| -> Vec<String> {
+            let each: &[&str] = match d.each {
+                [] => &[],
+                lists => {
+                    assert_eq!(lists.len(), elements, "{}: one list per element", v.name);
+                    lists[k]
+                }
+            };
+            let mut names: Vec<String> = d.all.iter().map(|n| fill(n)).collect();
+            names.extend(each.iter().map(|n| n.to_string()));
+            names.sort();
+            names.dedup();
+            names
+        };
+        let direct = if keep_dependencies {
+            names(&v.direct)
+        } else {
+            Vec::new()
+        };
+        let dependencies = match (v.dependencies.unknown, keep_dependencies) {
             (false, _) => None,
             (true, false) => Some(Vec::new()),
             (true, true) => {
-                let each: &[&str] = match d.each {
-                    [] => &[],
-                    lists => {
-                        assert_eq!(lists.len(), elements, "{}: one list per element", v.name);
-                        lists[k]
-                    }
-                };
-                let mut names: Vec<String> = d.all.iter().map(|n| fill(n)).collect();
-                names.extend(each.iter().map(|n| n.to_string()));
-                names.sort();
-                names.dedup();
-                Some(names)
+                let mut all = names(&v.dependencies);
+                all.extend(direct.iter().cloned());
+                all.sort();
+                all.dedup();
+                Some(all)
             }
         };
         let path = match v.access {
@@ -175,6 +190,7 @@ fn push(
             path,
             then,
             dependencies,
+            direct,
         });
     }
 }
@@ -236,6 +252,20 @@ fn check(fmu: &Fmu, scalars: &[Scalar]) {
             "{id}: {}: only a Real can be declared positive",
             s.name
         );
+        assert!(
+            s.direct.is_empty() || s.causality == Causality::Output,
+            "{id}: {}: only an output depends directly on inputs",
+            s.name
+        );
+        for d in &s.direct {
+            assert!(
+                scalars
+                    .iter()
+                    .any(|t| &t.name == d && t.causality == Causality::Input),
+                "{id}: {} depends directly on {d}, which is not an input of this FMU",
+                s.name
+            );
+        }
         for d in s.dependencies.iter().flatten() {
             assert!(
                 scalars.iter().any(|t| &t.name == d),

@@ -235,16 +235,20 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
     };
     x.open("ModelStructure", &[]);
     x.open("Outputs", &[]);
-    // No output depends directly on an input: every FMU here is sampled-data or has its outputs
-    // a function of its state only.
-    for (i, _) in scalars
+    for (i, s) in scalars
         .iter()
         .enumerate()
         .filter(|(_, s)| s.causality == Causality::Output)
     {
+        let mut indices: Vec<usize> = s.direct.iter().map(|d| index_of(d)).collect();
+        indices.sort_unstable();
+        let list: Vec<String> = indices.iter().map(usize::to_string).collect();
         x.empty(
             "Unknown",
-            &[("index", &(i + 1).to_string()), ("dependencies", "")],
+            &[
+                ("index", &(i + 1).to_string()),
+                ("dependencies", &list.join(" ")),
+            ],
         );
     }
     x.close("Outputs");

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicManipulator" guid="{25ea552a-2edd-0f2b-2814-fefeb95112bd}" description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u)." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicManipulator" guid="{3f8bb7b6-0dfb-a0ef-1bf9-588e8db95987}" description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state; alpha_m and tau also directly on the external load inputs tau_ext and f_tip (no direct feedthrough from u)." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="HydraulicManipulator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -22,6 +22,12 @@
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -84,6 +90,24 @@
     <ScalarVariable name="u[3]" valueReference="3" causality="input" variability="continuous" description="Servo-valve command of joint 3 (clamped to +-u_max inside)">
       <Real unit="V" start="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="tau_ext[1]" valueReference="4" causality="input" variability="continuous" description="External torque on link 1 about joint 1's axis, positive in the sense of positive theta[1]; adds to the actuator's torque (held over the step like u)">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[2]" valueReference="5" causality="input" variability="continuous" description="External torque on link 2 about joint 2's axis, positive in the sense of positive theta[2]; adds to the actuator's torque (held over the step like u)">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_ext[3]" valueReference="6" causality="input" variability="continuous" description="External torque on link 3 about joint 3's axis, positive in the sense of positive theta[3]; adds to the actuator's torque (held over the step like u)">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_tip[1]" valueReference="7" causality="input" variability="continuous" description="External force at the wrist centre, base-frame component 1 (x, y, z; z up), acting on the joints as J(theta)^T f_tip (held over the step like u)">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_tip[2]" valueReference="8" causality="input" variability="continuous" description="External force at the wrist centre, base-frame component 2 (x, y, z; z up), acting on the joints as J(theta)^T f_tip (held over the step like u)">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="f_tip[3]" valueReference="9" causality="input" variability="continuous" description="External force at the wrist centre, base-frame component 3 (x, y, z; z up), acting on the joints as J(theta)^T f_tip (held over the step like u)">
+      <Real unit="N" start="0.0"/>
+    </ScalarVariable>
     <ScalarVariable name="theta_m[1]" valueReference="11" causality="output" variability="continuous" description="Motor angle theta_m (paper state X, 1st entry), joint 1">
       <Real unit="rad"/>
     </ScalarVariable>
@@ -138,14 +162,32 @@
     <ScalarVariable name="p_L[3]" valueReference="28" causality="output" variability="continuous" description="Load pressure P_L, joint 3">
       <Real unit="Pa" displayUnit="bar"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[1]" valueReference="29" causality="output" variability="continuous" description="Link-side joint torque T = M(theta) theta'' + c + g, joint 1">
+    <ScalarVariable name="tau[1]" valueReference="29" causality="output" variability="continuous" description="Link-side joint torque the actuator delivers, T = M(theta) theta'' + c + g - T_ext, joint 1">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[2]" valueReference="30" causality="output" variability="continuous" description="Link-side joint torque T = M(theta) theta'' + c + g, joint 2">
+    <ScalarVariable name="tau[2]" valueReference="30" causality="output" variability="continuous" description="Link-side joint torque the actuator delivers, T = M(theta) theta'' + c + g - T_ext, joint 2">
       <Real unit="N.m"/>
     </ScalarVariable>
-    <ScalarVariable name="tau[3]" valueReference="31" causality="output" variability="continuous" description="Link-side joint torque T = M(theta) theta'' + c + g, joint 3">
+    <ScalarVariable name="tau[3]" valueReference="31" causality="output" variability="continuous" description="Link-side joint torque the actuator delivers, T = M(theta) theta'' + c + g - T_ext, joint 3">
       <Real unit="N.m"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_tip[1]" valueReference="32" causality="output" variability="continuous" description="Wrist-centre position, base-frame component 1 (origin at the shoulder joint on the waist axis, z up)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_tip[2]" valueReference="33" causality="output" variability="continuous" description="Wrist-centre position, base-frame component 2 (origin at the shoulder joint on the waist axis, z up)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="p_tip[3]" valueReference="34" causality="output" variability="continuous" description="Wrist-centre position, base-frame component 3 (origin at the shoulder joint on the waist axis, z up)">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_tip[1]" valueReference="35" causality="output" variability="continuous" description="Wrist-centre velocity J(theta) dtheta/dt, base-frame component 1">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_tip[2]" valueReference="36" causality="output" variability="continuous" description="Wrist-centre velocity J(theta) dtheta/dt, base-frame component 2">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_tip[3]" valueReference="37" causality="output" variability="continuous" description="Wrist-centre velocity J(theta) dtheta/dt, base-frame component 3">
+      <Real unit="m/s"/>
     </ScalarVariable>
     <ScalarVariable name="payload" valueReference="100" causality="parameter" variability="tunable" initial="exact" description="Payload mp: end effector and load as a point mass at the wrist. Tunable: a grasp or release between steps keeps theta, omega, p_L and changes alpha_m and tau at once">
       <Real unit="kg" min="0.0" max="10.0" start="0.0"/>
@@ -270,62 +312,74 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="4" dependencies=""/>
-      <Unknown index="5" dependencies=""/>
-      <Unknown index="6" dependencies=""/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
       <Unknown index="10" dependencies=""/>
       <Unknown index="11" dependencies=""/>
       <Unknown index="12" dependencies=""/>
       <Unknown index="13" dependencies=""/>
       <Unknown index="14" dependencies=""/>
       <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
+      <Unknown index="16" dependencies="4 7 8"/>
+      <Unknown index="17" dependencies="5 6 7 8 9"/>
+      <Unknown index="18" dependencies="5 6 7 8 9"/>
       <Unknown index="19" dependencies=""/>
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies=""/>
       <Unknown index="22" dependencies=""/>
       <Unknown index="23" dependencies=""/>
       <Unknown index="24" dependencies=""/>
-      <Unknown index="59" dependencies=""/>
-      <Unknown index="60" dependencies=""/>
-      <Unknown index="61" dependencies=""/>
-      <Unknown index="62" dependencies=""/>
-      <Unknown index="63" dependencies=""/>
-      <Unknown index="64" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies="4 7 8"/>
+      <Unknown index="29" dependencies="5 6 7 8 9"/>
+      <Unknown index="30" dependencies="5 6 7 8 9"/>
+      <Unknown index="31" dependencies=""/>
+      <Unknown index="32" dependencies=""/>
+      <Unknown index="33" dependencies=""/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="71" dependencies=""/>
+      <Unknown index="72" dependencies=""/>
+      <Unknown index="73" dependencies=""/>
+      <Unknown index="74" dependencies=""/>
+      <Unknown index="75" dependencies=""/>
+      <Unknown index="76" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4" dependencies="26 51"/>
-      <Unknown index="5" dependencies="27 51"/>
-      <Unknown index="6" dependencies="28 51"/>
-      <Unknown index="7" dependencies=""/>
-      <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies="26"/>
-      <Unknown index="14" dependencies="27"/>
-      <Unknown index="15" dependencies="28"/>
-      <Unknown index="16" dependencies=""/>
-      <Unknown index="17" dependencies=""/>
-      <Unknown index="18" dependencies=""/>
-      <Unknown index="19" dependencies="26 46 49 50 51"/>
-      <Unknown index="20" dependencies="25 27 28 29 30 31 32 33 34 42 46 49 50 51"/>
-      <Unknown index="21" dependencies="25 27 28 30 32 34 42 46 49 50 51"/>
+      <Unknown index="10" dependencies="38 63"/>
+      <Unknown index="11" dependencies="39 63"/>
+      <Unknown index="12" dependencies="40 63"/>
+      <Unknown index="13" dependencies=""/>
+      <Unknown index="14" dependencies=""/>
+      <Unknown index="15" dependencies=""/>
+      <Unknown index="16" dependencies="4 7 8"/>
+      <Unknown index="17" dependencies="5 6 7 8 9"/>
+      <Unknown index="18" dependencies="5 6 7 8 9"/>
+      <Unknown index="19" dependencies="38"/>
+      <Unknown index="20" dependencies="39"/>
+      <Unknown index="21" dependencies="40"/>
       <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies="25 27 28 29 30 31 32 33 34 42"/>
-      <Unknown index="24" dependencies="25 27 28 30 32 34 42"/>
-      <Unknown index="59" dependencies="26"/>
-      <Unknown index="60" dependencies="27"/>
-      <Unknown index="61" dependencies="28"/>
-      <Unknown index="62" dependencies="1 26 46 49 50 51 55"/>
-      <Unknown index="63" dependencies="2 25 27 28 29 30 31 32 33 34 42 46 49 50 51 55"/>
-      <Unknown index="64" dependencies="3 25 27 28 30 32 34 42 46 49 50 51 55"/>
+      <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies="38 58 61 62 63"/>
+      <Unknown index="26" dependencies="37 39 40 41 42 43 44 45 46 54 58 61 62 63"/>
+      <Unknown index="27" dependencies="37 39 40 42 44 46 54 58 61 62 63"/>
+      <Unknown index="28" dependencies="4 7 8"/>
+      <Unknown index="29" dependencies="5 6 7 8 9 37 39 40 41 42 43 44 45 46 54"/>
+      <Unknown index="30" dependencies="5 6 7 8 9 37 39 40 42 44 46 54"/>
+      <Unknown index="31" dependencies="38 39 40 43 44"/>
+      <Unknown index="32" dependencies="38 39 40 43 44"/>
+      <Unknown index="33" dependencies="39 40 43 44"/>
+      <Unknown index="34" dependencies=""/>
+      <Unknown index="35" dependencies=""/>
+      <Unknown index="36" dependencies=""/>
+      <Unknown index="71" dependencies="38"/>
+      <Unknown index="72" dependencies="39"/>
+      <Unknown index="73" dependencies="40"/>
+      <Unknown index="74" dependencies="1 38 58 61 62 63 67"/>
+      <Unknown index="75" dependencies="2 37 39 40 41 42 43 44 45 46 54 58 61 62 63 67"/>
+      <Unknown index="76" dependencies="3 37 39 40 42 44 46 54 58 61 62 63 67"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

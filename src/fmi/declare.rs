@@ -145,6 +145,14 @@ pub struct Dependencies {
     pub each: &'static [&'static [&'static str]],
 }
 
+impl Dependencies {
+    pub const NONE: Dependencies = Dependencies {
+        unknown: false,
+        all: &[],
+        each: &[],
+    };
+}
+
 /// One declared variable (an array when `len > 0`: elements `name[1]` … `name[len]` at
 /// consecutive value references).
 #[derive(Clone, Copy)]
@@ -172,6 +180,9 @@ pub struct Var {
     /// outputs to refresh).
     pub then: Option<&'static str>,
     pub dependencies: Dependencies,
+    /// The inputs an output depends on directly (`ModelStructure/Outputs`; direct feedthrough),
+    /// also initial dependencies. `unknown` is unused here.
+    pub direct: Dependencies,
 }
 
 const fn var(name: &'static str, vr: u32, ty: Type) -> Var {
@@ -192,11 +203,8 @@ const fn var(name: &'static str, vr: u32, ty: Type) -> Var {
         description: "",
         access: Access::Io,
         then: None,
-        dependencies: Dependencies {
-            unknown: false,
-            all: &[],
-            each: &[],
-        },
+        dependencies: Dependencies::NONE,
+        direct: Dependencies::NONE,
     }
 }
 
@@ -335,6 +343,26 @@ impl Var {
                 unknown: true,
                 all: on,
                 ..self.dependencies
+            },
+            ..self
+        }
+    }
+    /// An output that depends directly on the inputs `on` (every element, `{i}` its own index).
+    pub const fn direct(self, on: &'static [&'static str]) -> Var {
+        Var {
+            direct: Dependencies {
+                all: on,
+                ..self.direct
+            },
+            ..self
+        }
+    }
+    /// An output whose element `i` depends directly on the inputs `on[i]` too.
+    pub const fn direct_each(self, on: &'static [&'static [&'static str]]) -> Var {
+        Var {
+            direct: Dependencies {
+                each: on,
+                ..self.direct
             },
             ..self
         }

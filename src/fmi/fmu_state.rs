@@ -27,7 +27,7 @@ use std::sync::OnceLock;
 
 const MAGIC: &[u8; 8] = b"HPFMUST\0";
 /// Bump when the payload layout of any model changes; older blobs are then refused.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 
 /// Everything an instance is, minus its host-side identity (logger, name).
 #[derive(Clone, Debug, Serialize, Deserialize)]

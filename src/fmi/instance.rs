@@ -376,7 +376,13 @@ impl<M: FmuModel> Instance<M> {
             values,
             M::check_real,
             set_real_of,
-        )
+        )?;
+        // Outputs that depend directly on an input follow it now (a constant branch: no cost
+        // for a model without direct feedthrough).
+        if M::DIRECT_FEEDTHROUGH && !vrs.is_empty() {
+            self.model.inputs_changed();
+        }
+        Ok(())
     }
 
     pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Failure> {

@@ -16,6 +16,9 @@ pub trait FmuVariables {
     const GUID: &'static str;
     /// Every variable, in the XML's order.
     const VARIABLES: &'static [Variable];
+    /// Does an output depend directly on an input (ModelStructure/Outputs)? Then the layer calls
+    /// [`FmuModel::inputs_changed`] after every fmi2SetReal.
+    const DIRECT_FEEDTHROUGH: bool;
 
     /// The variable of a (type, value reference).
     fn lookup(value_type: ValueType, vr: u32) -> Option<&'static Variable>;
@@ -52,6 +55,11 @@ pub trait FmuModel: FmuVariables + Clone + Send + Serialize + DeserializeOwned +
     /// A fresh model. The layer then writes every declared start value through the generated
     /// setters, so what `new` puts in a declared field is never seen.
     fn new() -> Self;
+
+    /// After fmi2SetReal wrote values, for a model with direct feedthrough
+    /// ([`FmuVariables::DIRECT_FEEDTHROUGH`]): bring the outputs that depend directly on the
+    /// inputs up to date, so that the next fmi2GetReal sees them.
+    fn inputs_changed(&mut self) {}
 
     /// At fmi2ExitInitializationMode: validate the parameter set as a whole and compute the
     /// initial state. An error names the offending parameter; the instance stays in

@@ -39,6 +39,16 @@ pub const UNITS: &[Unit] = &[
         display: &[],
     },
     Unit {
+        name: "N",
+        base: &[("kg", 1), ("m", 1), ("s", -2)],
+        display: &[],
+    },
+    Unit {
+        name: "m/s",
+        base: &[("m", 1), ("s", -1)],
+        display: &[],
+    },
+    Unit {
         name: "kg",
         base: &[("kg", 1)],
         display: &[],

@@ -11,6 +11,7 @@ use nalgebra::{Matrix3, Vector3};
 use super::actuator::{flow_gain_from, orifice_coefficient, spool_displacement};
 use super::arm::{gravity, ArmCoefficients, ArmDynamics, PoseTrig};
 use super::linalg::solve_waist_decoupled;
+use super::load::{ExternalLoad, Reach};
 use super::params::{ActuatorParams, PlantParams};
 use super::state::PlantState;
 use super::stiffness::Screen;
@@ -27,6 +28,8 @@ pub struct Dynamics {
     orifice: f64,
     /// The stiffness screen's constants ([`Dynamics::surely_within`]).
     screen: Screen,
+    /// l2, l3: where an external force at the wrist acts.
+    reach: Reach,
 }
 
 impl Dynamics {
@@ -40,6 +43,10 @@ impl Dynamics {
             four_beta_over_vt,
             orifice,
             screen: Screen::new(&p.actuator, four_beta_over_vt, orifice, &arm),
+            reach: Reach {
+                l2: p.arm.l2,
+                l3: p.arm.l3,
+            },
         }
     }
 
@@ -70,7 +77,12 @@ impl Dynamics {
 
     /// θ̈m together with the arm terms it was computed from.
     fn acceleration_and_arm(&self, x: &PlantState) -> (Vector3<f64>, ArmDynamics) {
-        self.acceleration_and_arm_at(x, &self.pose(x))
+        self.acceleration_and_arm_at(x, &self.pose(x), &ExternalLoad::NONE)
+    }
+
+    /// l2 and l3: the wrist centre's place (p_tip, v_tip and J).
+    pub fn reach(&self) -> &Reach {
+        &self.reach
     }
 
     /// The link angles' sines and cosines at `x` (for [`Dynamics::derivatives_near`]).
@@ -78,22 +90,27 @@ impl Dynamics {
         PoseTrig::of(&(x.theta_m * self.actuator.ng))
     }
 
-    /// θ̈m and M, c, g at `x` with the pose's sines and cosines given.
+    /// θ̈m and M, c, g at `x` with the pose's sines and cosines given, under `load`.
     fn acceleration_and_arm_at(
         &self,
         x: &PlantState,
         pose: &PoseTrig,
+        load: &ExternalLoad,
     ) -> (Vector3<f64>, ArmDynamics) {
         let a = &self.actuator;
         let ng = a.ng;
         let arm = self.arm.evaluate_at(pose, &(x.omega_m * ng));
         let lhs = reflected_inertia(&arm.m, ng, a.jm);
         let cube = x.theta_m.map(|t| t * t * t);
-        let rhs = x.p_l * a.dm
+        let mut rhs = x.p_l * a.dm
             - x.omega_m * a.bm
             - x.theta_m * a.g_spring
             - cube * a.gn
             - (arm.c + arm.g) * ng;
+        // Without a load, the unloaded plant's bits (nothing is added).
+        if !load.is_none() {
+            rhs += load.joint_torque(&self.reach, x.theta_m[0] * ng, pose) * ng;
+        }
         (solve_waist_decoupled(&lhs, &rhs), arm)
     }
 
@@ -107,7 +124,16 @@ impl Dynamics {
         &self,
         x: &PlantState,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        self.acceleration_and_link_torque_at(x, &self.pose(x))
+        self.motor_acceleration_and_link_torque_under(x, &ExternalLoad::NONE)
+    }
+
+    /// θ̈m and the link torque the actuators deliver, T = M θ̈ + c + g − T_ext, under `load`.
+    pub fn motor_acceleration_and_link_torque_under(
+        &self,
+        x: &PlantState,
+        load: &ExternalLoad,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        self.acceleration_and_link_torque_at(x, &self.pose(x), load)
     }
 
     /// θ̈m and T at `x` with the pose's sines and cosines given.
@@ -115,11 +141,17 @@ impl Dynamics {
         &self,
         x: &PlantState,
         pose: &PoseTrig,
+        load: &ExternalLoad,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        let (alpha_m, arm) = self.acceleration_and_arm_at(x, pose);
+        let ng = self.actuator.ng;
+        let (alpha_m, arm) = self.acceleration_and_arm_at(x, pose, load);
+        let tau = arm.m * (alpha_m * ng) + arm.c + arm.g;
+        if load.is_none() {
+            return (alpha_m, tau);
+        }
         (
             alpha_m,
-            arm.m * (alpha_m * self.actuator.ng) + arm.c + arm.g,
+            tau - load.joint_torque(&self.reach, x.theta_m[0] * ng, pose),
         )
     }
 
@@ -152,12 +184,13 @@ impl Dynamics {
         &self,
         x: &PlantState,
         u: &Vector3<f64>,
+        load: &ExternalLoad,
         base: &PoseTrig,
     ) -> PlantState {
         let pose = base.near(&(x.theta_m * self.actuator.ng));
         PlantState {
             theta_m: x.omega_m,
-            omega_m: self.acceleration_and_arm_at(x, &pose).0,
+            omega_m: self.acceleration_and_arm_at(x, &pose, load).0,
             p_l: self.pressure_rate(x, u),
         }
     }
@@ -169,9 +202,10 @@ impl Dynamics {
         &self,
         x: &PlantState,
         u: &Vector3<f64>,
+        load: &ExternalLoad,
     ) -> (PlantState, Vector3<f64>, PoseTrig) {
         let pose = self.pose(x);
-        let (alpha_m, tau) = self.acceleration_and_link_torque_at(x, &pose);
+        let (alpha_m, tau) = self.acceleration_and_link_torque_at(x, &pose, load);
         (
             PlantState {
                 theta_m: x.omega_m,

@@ -7,6 +7,7 @@
 //! - [`integrator`]: classical RK4 with equal sub-steps, and with an embedded error estimate.
 //! - [`stiffness`]: a bound on the plant's fastest rate against RK4's stability limit.
 //! - [`linalg`]: the small dense solves, on the stack.
+//! - [`load`]: the wrist centre's position, velocity and Jacobian; external torques and tip force.
 //! - `simulator` (private; [`Plant`] re-exported): the state, the held input and one step.
 
 pub mod actuator;
@@ -14,6 +15,7 @@ pub mod arm;
 pub mod dynamics;
 pub mod integrator;
 pub mod linalg;
+pub mod load;
 pub mod params;
 pub mod state;
 pub mod stiffness;
@@ -30,6 +32,7 @@ pub use dynamics::{
     pressure_rate, Dynamics,
 };
 pub use integrator::{integrate, integrate_controlled, rk4_step, substep_count, ErrorControl};
+pub use load::{ExternalLoad, Reach};
 pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};
 pub use simulator::{
     substep_budget, Plant, PlantError, PreparedStep, StepControl, StepReport, Stepped,

@@ -9,6 +9,7 @@ use super::actuator::{open_side, pressure_margin, pressure_saturated, spool_disp
 use super::arm::PoseTrig;
 use super::dynamics::{equilibrium, link_torque, motor_acceleration, Dynamics};
 use super::integrator::{integrate_controlled, integrate_from, ControlFailure, ErrorControl};
+use super::load::{ExternalLoad, Reach};
 use super::params::{JointLimits, PlantParams};
 use super::state::PlantState;
 use super::stiffness::{StiffTerm, RK4_ACCURATE, RK4_STABLE};
@@ -313,6 +314,8 @@ pub struct Plant {
     /// Valve commands u, V, held over each step.
     #[serde(with = "super::state::vec3")]
     pub u: Vector3<f64>,
+    /// External torques and tip force, held over each step like u.
+    pub load: ExternalLoad,
 }
 
 impl Plant {
@@ -322,6 +325,7 @@ impl Plant {
             params,
             state,
             u: Vector3::zeros(),
+            load: ExternalLoad::NONE,
         }
     }
 
@@ -351,14 +355,14 @@ impl Plant {
             return Err(PlantError::InvalidStep { h, max_step });
         }
         let dynamics = Dynamics::new(&self.params);
-        let u = self.u;
+        let (u, load) = (self.u, self.load);
         // The same right-hand side as the controlled step's stages (sines and cosines by angle
         // addition from the step's start), so the two agree bit for bit where the error
         // estimate accepts a single sub-step.
         let base = dynamics.pose(&self.state);
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives_near(&PlantState::from_vector(v), &u, &base)
+                .derivatives_near(&PlantState::from_vector(v), &u, &load, &base)
                 .to_vector()
         };
         let (v, n) = if h == 0.0 {
@@ -447,12 +451,13 @@ impl Plant {
         if !valid {
             return Err(PlantError::InvalidStep { h, max_step });
         }
-        let u = self.u;
+        let (u, load) = (self.u, self.load);
         let a = &self.params.actuator;
         // The open side of each valve, for the clamp's kink and flags below.
         let side = u.map(|u| open_side(spool_displacement(a, u)));
         if h == 0.0 {
-            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&self.state, &u);
+            let (slope, tau, pose) =
+                dynamics.derivatives_link_torque_and_pose(&self.state, &u, &load);
             return finish(self.state, &side, a.ps, 0, 0, (slope.omega_m, tau, pose));
         }
         let budget = substep_budget(h);
@@ -476,12 +481,12 @@ impl Plant {
         };
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives_near(&PlantState::from_vector(v), &u, &base)
+                .derivatives_near(&PlantState::from_vector(v), &u, &load, &base)
                 .to_vector()
         };
         let fsal = |v: &SVector<f64, 9>| {
             let x = PlantState::from_vector(v);
-            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&x, &u);
+            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&x, &u, &load);
             (slope.to_vector(), (slope.omega_m, tau, pose))
         };
         // The valve clamp's kink: a joint's pressure margin Ps − sgn(xv) PL changes sign.
@@ -558,9 +563,9 @@ impl Plant {
         })
     }
 
-    /// θ̈m: motor accelerations (an algebraic function of the state).
+    /// θ̈m: motor accelerations (an algebraic function of the state and the held load).
     pub fn alpha_m(&self) -> Vector3<f64> {
-        motor_acceleration(&self.params, &self.state)
+        self.alpha_m_and_tau().0
     }
 
     /// θ = ng θm: link angles, rad.
@@ -573,9 +578,38 @@ impl Plant {
         self.state.link_velocities(self.params.actuator.ng)
     }
 
-    /// τ = T = M θ̈ + c + g: link-side joint torques, N m.
+    /// τ = T = M θ̈ + c + g − T_ext: the link-side joint torques the actuators deliver, N m.
     pub fn tau(&self) -> Vector3<f64> {
-        link_torque(&self.params, &self.state)
+        self.alpha_m_and_tau().1
+    }
+
+    /// θ̈m and T from one evaluation, under the held load.
+    pub fn alpha_m_and_tau(&self) -> (Vector3<f64>, Vector3<f64>) {
+        if self.load.is_none() {
+            return (
+                motor_acceleration(&self.params, &self.state),
+                link_torque(&self.params, &self.state),
+            );
+        }
+        Dynamics::new(&self.params)
+            .motor_acceleration_and_link_torque_under(&self.state, &self.load)
+    }
+
+    /// p_tip: the wrist centre in the base frame ([`super::load`]), m.
+    pub fn tip_position(&self) -> Vector3<f64> {
+        self.reach().position(&self.theta())
+    }
+
+    /// v_tip = J(θ) θ̇, m/s.
+    pub fn tip_velocity(&self) -> Vector3<f64> {
+        self.reach().velocity(&self.theta(), &self.omega())
+    }
+
+    fn reach(&self) -> Reach {
+        Reach {
+            l2: self.params.arm.l2,
+            l3: self.params.arm.l3,
+        }
     }
 
     /// Per joint: link angle or speed outside `limits` (Table 1 by default).

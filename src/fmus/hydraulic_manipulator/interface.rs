@@ -7,7 +7,7 @@ use crate::fmus::plant_parameters::PHYSICAL;
 
 pub const INTERFACE: Fmu = Fmu {
     model_identifier: "HydraulicManipulator",
-    description: "3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state only (no direct feedthrough from u).",
+    description: "3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state; alpha_m and tau also directly on the external load inputs tau_ext and f_tip (no direct feedthrough from u).",
     io_field: "io",
     logs: Logs {
         warnings: "Warnings: pressure clamp, limit excursions",
@@ -31,24 +31,25 @@ pub const INTERFACE: Fmu = Fmu {
 
 /// What the gravity torque on joint i at rest depends on: the links (and payload) beyond it, at
 /// their start angles. The load pressure holding the arm and the link torques follow from it.
+#[rustfmt::skip]
 const GRAVITY: [&[&str]; 3] = [
     &[],
-    &[
-        "payload",
-        "theta0[2]",
-        "theta0[3]",
-        "m2",
-        "m3",
-        "l2",
-        "l3",
-        "lc2",
-        "lc3",
-        "g0",
-    ],
+    &["payload", "theta0[2]", "theta0[3]", "m2", "m3", "l2", "l3", "lc2", "lc3", "g0"],
     &["payload", "theta0[2]", "theta0[3]", "m3", "l3", "lc3", "g0"],
 ];
 
-/// The valve commands in, the state and link torques out (the Real inputs and outputs).
+/// The external load that acts on joint i at once (T_ext = tau_ext + J^T f_tip): the waist feels
+/// its own torque and the horizontal force; the shoulder and elbow, coupled through M, feel both
+/// of theirs and the whole force.
+#[rustfmt::skip]
+const LOAD: [&[&str]; 3] = [
+    &["tau_ext[1]", "f_tip[1]", "f_tip[2]"],
+    &["tau_ext[2]", "tau_ext[3]", "f_tip[1]", "f_tip[2]", "f_tip[3]"],
+    &["tau_ext[2]", "tau_ext[3]", "f_tip[1]", "f_tip[2]", "f_tip[3]"],
+];
+
+/// The valve commands and the external load in; the state, the link torques and the wrist
+/// centre out (the Real inputs and outputs).
 pub const PORTS: &[Var] = &[
     real("u", 1)
         .joints()
@@ -56,6 +57,18 @@ pub const PORTS: &[Var] = &[
         .unit("V")
         .start(0.0)
         .about("Servo-valve command of joint {i} (clamped to +-u_max inside)"),
+    real("tau_ext", 4)
+        .joints()
+        .input()
+        .unit("N.m")
+        .start(0.0)
+        .about("External torque on link {i} about joint {i}'s axis, positive in the sense of positive theta[{i}]; adds to the actuator's torque (held over the step like u)"),
+    real("f_tip", 7)
+        .joints()
+        .input()
+        .unit("N")
+        .start(0.0)
+        .about("External force at the wrist centre, base-frame component {i} (x, y, z; z up), acting on the joints as J(theta)^T f_tip (held over the step like u)"),
     real("theta_m", 11)
         .joints()
         .output()
@@ -73,7 +86,8 @@ pub const PORTS: &[Var] = &[
         .output()
         .unit("rad/s2")
         .about("Motor acceleration d2theta_m/dt2 (paper state X, 3rd entry), joint {i}")
-        .depends(&[]),
+        .depends(&[])
+        .direct_each(&LOAD),
     real("theta", 20)
         .joints()
         .output()
@@ -100,8 +114,22 @@ pub const PORTS: &[Var] = &[
         .joints()
         .output()
         .unit("N.m")
-        .about("Link-side joint torque T = M(theta) theta'' + c + g, joint {i}")
-        .depends_each(&GRAVITY),
+        .about("Link-side joint torque the actuator delivers, T = M(theta) theta'' + c + g - T_ext, joint {i}")
+        .depends_each(&GRAVITY)
+        .direct_each(&LOAD),
+    real("p_tip", 32)
+        .joints()
+        .output()
+        .unit("m")
+        .about("Wrist-centre position, base-frame component {i} (origin at the shoulder joint on the waist axis, z up)")
+        .depends(&["theta0[2]", "theta0[3]", "l2", "l3"])
+        .depends_each(&[&["theta0[1]"], &["theta0[1]"], &[]]),
+    real("v_tip", 35)
+        .joints()
+        .output()
+        .unit("m/s")
+        .about("Wrist-centre velocity J(theta) dtheta/dt, base-frame component {i}")
+        .depends(&[]),
 ];
 
 const PARAMETERS: &[Var] = &[

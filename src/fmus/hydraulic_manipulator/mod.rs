@@ -10,9 +10,10 @@
 
 use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
+use crate::plant::load::TipTrig;
 use crate::plant::{
-    equilibrium, motor_acceleration_and_link_torque, substep_budget, JointLimits, Plant,
-    PlantParams, PoseTrig, PreparedStep, StepControl,
+    equilibrium, substep_budget, Dynamics, ExternalLoad, JointLimits, Plant, PlantParams, PoseTrig,
+    PreparedStep, Reach, StepControl,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -51,6 +52,10 @@ pub struct HydraulicManipulator {
     /// uses them only if they are of the current angles, so nothing need invalidate them).
     #[serde(skip)]
     pose: Option<PoseTrig>,
+    /// The external load the held θ̈m and T were computed under (`None`: not computed yet);
+    /// the next step may start from the held θ̈m only under the same load.
+    #[serde(skip)]
+    published_load: Option<ExternalLoad>,
 }
 
 /// The step's constants for these parameters, max_step and tolerance.
@@ -59,19 +64,46 @@ fn prepare(params: &PlantParams, max_step: f64, tolerance: Option<f64>) -> Prepa
 }
 
 impl HydraulicManipulator {
-    /// The held outputs of the current state, with its θ̈m and link torque T.
-    fn publish(&mut self, alpha_m: Vector3<f64>, tau: Vector3<f64>) {
+    /// The held outputs of the current state, with its θ̈m and link torque T (under
+    /// `self.plant.load`) and, when known, the link angles' sines and cosines there.
+    fn publish(&mut self, alpha_m: Vector3<f64>, tau: Vector3<f64>, pose: Option<PoseTrig>) {
         let x = &self.plant.state;
+        let arm = &self.plant.params.arm;
         let ng = self.plant.params.actuator.ng;
+        let (theta, omega) = (x.theta_m * ng, x.omega_m * ng);
+        let pose = pose.unwrap_or_else(|| PoseTrig::of(&theta));
+        let reach = Reach {
+            l2: arm.l2,
+            l3: arm.l3,
+        };
+        let (p_tip, v_tip) = reach.position_and_velocity_at(&TipTrig::at(theta[0], &pose), &omega);
         self.io.publish(&Outputs {
             theta_m: x.theta_m.into(),
             omega_m: x.omega_m.into(),
             alpha_m: alpha_m.into(),
-            theta: (x.theta_m * ng).into(),
-            omega: (x.omega_m * ng).into(),
+            theta: theta.into(),
+            omega: omega.into(),
             p_l: x.p_l.into(),
             tau: tau.into(),
+            p_tip: p_tip.into(),
+            v_tip: v_tip.into(),
         });
+        self.published_load = Some(self.plant.load);
+    }
+
+    /// The held load inputs.
+    fn load(&self) -> ExternalLoad {
+        ExternalLoad {
+            tau_ext: Vector3::from(self.io.tau_ext()),
+            f_tip: Vector3::from(self.io.f_tip()),
+        }
+    }
+
+    /// θ̈m and T of the current state under the held load, and publish them.
+    fn republish(&mut self) {
+        let (alpha_m, tau) = Dynamics::new(&self.plant.params)
+            .motor_acceleration_and_link_torque_under(&self.plant.state, &self.plant.load);
+        self.publish(alpha_m, tau, None);
     }
 
     /// After a parameter (or integrator.max_step) is set: the step's constants are stale.
@@ -84,9 +116,7 @@ impl HydraulicManipulator {
     /// the old mass.
     fn payload_changed(&mut self) {
         self.parameters_changed();
-        let (alpha_m, tau) =
-            motor_acceleration_and_link_torque(&self.plant.params, &self.plant.state);
-        self.publish(alpha_m, tau);
+        self.republish();
     }
 
     /// Updates the limit and clamp flags from the plant after a step and logs where they change
@@ -143,6 +173,17 @@ impl FmuModel for HydraulicManipulator {
             pressure_saturated: [false; 3],
             prepared: None,
             pose: None,
+            published_load: None,
+        }
+    }
+
+    fn inputs_changed(&mut self) {
+        // θ̈m and T depend directly on the load inputs: recompute them when it changed (not for
+        // a new u, which acts through PL only), and only once there is a state to evaluate.
+        let load = self.load();
+        if self.published_load.is_some_and(|held| held != load) {
+            self.plant.load = load;
+            self.republish();
         }
     }
 
@@ -164,10 +205,10 @@ impl FmuModel for HydraulicManipulator {
         }
         self.plant.state = state;
         self.plant.u = Vector3::from(self.io.u());
+        self.plant.load = self.load();
         self.limit_excursion = [false; 3];
         self.pressure_saturated = [false; 3];
-        let (alpha_m, tau) = motor_acceleration_and_link_torque(&params, &state);
-        self.publish(alpha_m, tau);
+        self.republish();
         let saturated = self.plant.pressure_saturated();
         self.report_edges(start_time, saturated, log);
         Ok(())
@@ -204,14 +245,17 @@ impl FmuModel for HydraulicManipulator {
 
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), Failure> {
         self.plant.u = Vector3::from(self.io.u());
-        let alpha_m = Vector3::from(self.io.alpha_m());
+        self.plant.load = self.load();
+        // The held θ̈m is the first RK4 slope only if it is of this load.
+        let alpha_m = (self.published_load == Some(self.plant.load))
+            .then(|| Vector3::from(self.io.alpha_m()));
         let (params, max_step, tolerance) = (&self.plant.params, self.max_step, self.tolerance);
         let prepared = self
             .prepared
             .get_or_insert_with(|| prepare(params, max_step, tolerance));
         let stepped = self
             .plant
-            .step_prepared(h, prepared, Some(alpha_m), self.pose)
+            .step_prepared(h, prepared, alpha_m, self.pose)
             .map_err(|e| {
                 let message = format!(
                     "{e}: the state stays at t = {time} (theta_m = {:?}); inputs u = {:?} V",
@@ -225,7 +269,7 @@ impl FmuModel for HydraulicManipulator {
                 }
             })?;
         self.pose = Some(stepped.pose);
-        self.publish(stepped.alpha_m, stepped.tau);
+        self.publish(stepped.alpha_m, stepped.tau, Some(stepped.pose));
         self.report_edges(time + h, stepped.report.pressure_saturated, log);
         Ok(())
     }
@@ -233,12 +277,13 @@ impl FmuModel for HydraulicManipulator {
     fn rederive(&mut self) -> Result<(), String> {
         // Everything held that follows from the state: the outputs, and the flags (the clamp's
         // with the command of the last step, which the plant holds).
-        let (alpha_m, tau) =
-            motor_acceleration_and_link_torque(&self.plant.params, &self.plant.state);
+        self.plant.load = self.load();
+        let (alpha_m, tau) = Dynamics::new(&self.plant.params)
+            .motor_acceleration_and_link_torque_under(&self.plant.state, &self.plant.load);
         if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
             return Err("the state's motor accelerations or link torques are not finite".into());
         }
-        self.publish(alpha_m, tau);
+        self.publish(alpha_m, tau, None);
         self.prepared = Some(prepare(&self.plant.params, self.max_step, self.tolerance));
         self.limit_excursion = self.plant.excursion(&JointLimits::TABLE_1);
         self.pressure_saturated = self.plant.pressure_saturated();

@@ -1,4 +1,5 @@
-//! `PassThroughPlant`: every Real output of joint i is the input `u[i]`.
+//! `PassThroughPlant`: every Real output of joint i (component i of p_tip, v_tip) is the input
+//! `u[i]`; the load inputs are accepted and ignored.
 
 use crate::fmi::{Failure, FmuModel, Logger};
 use serde::{Deserialize, Serialize};
@@ -48,6 +49,8 @@ impl PassThroughPlant {
             omega: y,
             p_l: y,
             tau: y,
+            p_tip: y,
+            v_tip: y,
         });
     }
 }
