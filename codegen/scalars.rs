@@ -234,11 +234,16 @@ fn check(fmu: &Fmu, scalars: &[Scalar]) {
             s.value_reference
         );
         let io = matches!(s.access, Access::Io);
-        let real_port = matches!(s.ty, Type::Real)
-            && matches!(s.causality, Causality::Input | Causality::Output);
-        assert_eq!(
-            io, real_port,
-            "{id}: {}: exactly the Real inputs and outputs live in the Io block",
+        let real = matches!(s.ty, Type::Real);
+        let allowed = match s.causality {
+            Causality::Input => io == real,
+            Causality::Output if real => io || matches!(s.access, Access::Get(_)),
+            _ => !io,
+        };
+        assert!(
+            allowed,
+            "{id}: {}: Real inputs live in the Io block, Real outputs there or computed on read, \
+             everything else in a field",
             s.name
         );
         let settable = matches!(s.causality, Causality::Parameter | Causality::Input);

@@ -350,10 +350,11 @@ fn an_initialization_whose_outputs_are_not_finite_is_refused() {
     assert!(out[0].is_finite());
 }
 
-/// fmi2GetXXX resolves each reference once: a Real input or output through the generated `Io`
-/// slot table, every other variable through the model's getter. So `io_slot` must answer exactly
-/// for the XML's Real inputs and outputs (each its own slot, covering the block), and every getter
-/// exactly for the rest of its type.
+/// fmi2GetXXX resolves each reference once: a Real input or a held Real output through the
+/// generated `Io` slot table, every other variable (a Real output computed on read included)
+/// through the model's getter. So `io_slot` must answer for every Real input, and for a Real
+/// output exactly when its getter does not (each its own slot, covering the block), and every
+/// getter exactly for the rest of its type.
 fn getters_know_exactly_the_described_references<M: FmuModel>() {
     use hydro_pismc::fmi::variables::Causality;
     let model = M::new();
@@ -365,15 +366,15 @@ fn getters_know_exactly_the_described_references<M: FmuModel>() {
     let mut slots = Vec::new();
     for vr in (0..=last + 3).chain([u32::MAX]) {
         let described = |t| M::lookup(t, vr).is_some();
-        let io = M::lookup(ValueType::Real, vr)
-            .is_some_and(|v| matches!(v.causality, Causality::Input | Causality::Output));
+        let causality = M::lookup(ValueType::Real, vr).map(|v| v.causality);
         let slot = M::io_slot(vr);
-        assert_eq!(
-            slot.is_some(),
-            io,
-            "{}: Io slot of {vr}",
-            M::MODEL_IDENTIFIER
-        );
+        let io = slot.is_some();
+        let expected = match causality {
+            Some(Causality::Input) => true,
+            Some(Causality::Output) => model.get_real(vr).is_none(),
+            _ => false,
+        };
+        assert_eq!(io, expected, "{}: Io slot of {vr}", M::MODEL_IDENTIFIER);
         slots.extend(slot);
         let (real, int, boolean) = (
             model.get_real(vr).is_some(),

@@ -116,7 +116,8 @@ pub struct Enumeration {
 /// Where a variable's value lives.
 #[derive(Clone, Copy)]
 pub enum Access {
-    /// A slot of the generated `Io` block (every Real input and output).
+    /// A slot of the generated `Io` block (every Real input, and every Real output that is not
+    /// computed on read).
     Io,
     /// A place in the model, relative to `self` (`theta0`, `plant.params.arm.m2`); an array's
     /// element `i` is the place indexed by `i`.
@@ -267,6 +268,14 @@ impl Var {
         Var {
             causality: Causality::CalculatedParameter,
             variability: Variability::Fixed,
+            access: Access::Get(get),
+            ..self
+        }
+    }
+    /// An output computed when it is read, from the expression `get` (not held in the `Io`
+    /// block: what a master reads rarely costs nothing per step).
+    pub const fn computed(self, get: &'static str) -> Var {
+        Var {
             access: Access::Get(get),
             ..self
         }

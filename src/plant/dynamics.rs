@@ -77,7 +77,7 @@ impl Dynamics {
 
     /// θ̈m together with the arm terms it was computed from.
     fn acceleration_and_arm(&self, x: &PlantState) -> (Vector3<f64>, ArmDynamics) {
-        self.acceleration_and_arm_at(x, &self.pose(x), &ExternalLoad::NONE)
+        self.acceleration_and_arm_at(x, &self.pose(x), None)
     }
 
     /// l2 and l3: the wrist centre's place (p_tip, v_tip and J).
@@ -90,12 +90,14 @@ impl Dynamics {
         PoseTrig::of(&(x.theta_m * self.actuator.ng))
     }
 
-    /// θ̈m and M, c, g at `x` with the pose's sines and cosines given, under `load`.
+    /// θ̈m and M, c, g at `x` with the pose's sines and cosines given, under `load` (`None`: no
+    /// load, decided once per step so a stage pays one test).
+    #[inline(always)]
     fn acceleration_and_arm_at(
         &self,
         x: &PlantState,
         pose: &PoseTrig,
-        load: &ExternalLoad,
+        load: Option<&ExternalLoad>,
     ) -> (Vector3<f64>, ArmDynamics) {
         let a = &self.actuator;
         let ng = a.ng;
@@ -108,10 +110,22 @@ impl Dynamics {
             - cube * a.gn
             - (arm.c + arm.g) * ng;
         // Without a load, the unloaded plant's bits (nothing is added).
-        if !load.is_none() {
-            rhs += load.joint_torque(&self.reach, x.theta_m[0] * ng, pose) * ng;
+        if let Some(load) = load {
+            rhs += self.external_torque(load, x, pose) * ng;
         }
         (solve_waist_decoupled(&lhs, &rhs), arm)
+    }
+
+    /// T_ext at `x`: out of line, so the unloaded right-hand side stays as small as it was.
+    #[cold]
+    #[inline(never)]
+    fn external_torque(
+        &self,
+        load: &ExternalLoad,
+        x: &PlantState,
+        pose: &PoseTrig,
+    ) -> Vector3<f64> {
+        load.joint_torque(&self.reach, x.theta_m[0] * self.actuator.ng, pose)
     }
 
     /// θ̈m: motor accelerations. No dependence on u: the valve changes ṖL, not θ̈m.
@@ -124,7 +138,7 @@ impl Dynamics {
         &self,
         x: &PlantState,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        self.motor_acceleration_and_link_torque_under(x, &ExternalLoad::NONE)
+        self.acceleration_and_link_torque_at(x, &self.pose(x), None)
     }
 
     /// θ̈m and the link torque the actuators deliver, T = M θ̈ + c + g − T_ext, under `load`.
@@ -133,7 +147,7 @@ impl Dynamics {
         x: &PlantState,
         load: &ExternalLoad,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        self.acceleration_and_link_torque_at(x, &self.pose(x), load)
+        self.acceleration_and_link_torque_at(x, &self.pose(x), load.active())
     }
 
     /// θ̈m and T at `x` with the pose's sines and cosines given.
@@ -141,18 +155,15 @@ impl Dynamics {
         &self,
         x: &PlantState,
         pose: &PoseTrig,
-        load: &ExternalLoad,
+        load: Option<&ExternalLoad>,
     ) -> (Vector3<f64>, Vector3<f64>) {
         let ng = self.actuator.ng;
         let (alpha_m, arm) = self.acceleration_and_arm_at(x, pose, load);
         let tau = arm.m * (alpha_m * ng) + arm.c + arm.g;
-        if load.is_none() {
-            return (alpha_m, tau);
+        match load {
+            None => (alpha_m, tau),
+            Some(load) => (alpha_m, tau - self.external_torque(load, x, pose)),
         }
-        (
-            alpha_m,
-            tau - load.joint_torque(&self.reach, x.theta_m[0] * ng, pose),
-        )
     }
 
     /// ṖL = (4βe/Vt)(Kq xv − Dm ωm − Kt PL) for the command `u` (V).
@@ -180,11 +191,12 @@ impl Dynamics {
     /// [`Dynamics::derivatives`] at a state `x` near the pose `base` (an RK4 stage near its
     /// sub-step's start): the link angles' sines and cosines by angle addition from `base`
     /// ([`PoseTrig::near`]), equal to a direct evaluation to a few ulp.
+    #[inline(always)]
     pub fn derivatives_near(
         &self,
         x: &PlantState,
         u: &Vector3<f64>,
-        load: &ExternalLoad,
+        load: Option<&ExternalLoad>,
         base: &PoseTrig,
     ) -> PlantState {
         let pose = base.near(&(x.theta_m * self.actuator.ng));
@@ -202,7 +214,7 @@ impl Dynamics {
         &self,
         x: &PlantState,
         u: &Vector3<f64>,
-        load: &ExternalLoad,
+        load: Option<&ExternalLoad>,
     ) -> (PlantState, Vector3<f64>, PoseTrig) {
         let pose = self.pose(x);
         let (alpha_m, tau) = self.acceleration_and_link_torque_at(x, &pose, load);

@@ -39,6 +39,12 @@ impl ExternalLoad {
         self.tau_ext == Vector3::zeros() && self.f_tip == Vector3::zeros()
     }
 
+    /// `None` for no load, else the load: what the right-hand side takes.
+    #[inline]
+    pub fn active(&self) -> Option<&Self> {
+        (!self.is_none()).then_some(self)
+    }
+
     /// T_ext = τ_ext + Jᵀ f_tip at waist angle θ1 and the pose's sines and cosines.
     pub fn joint_torque(&self, reach: &Reach, theta1: f64, pose: &PoseTrig) -> Vector3<f64> {
         if self.f_tip == Vector3::zeros() {

@@ -356,13 +356,14 @@ impl Plant {
         }
         let dynamics = Dynamics::new(&self.params);
         let (u, load) = (self.u, self.load);
+        let load = load.active();
         // The same right-hand side as the controlled step's stages (sines and cosines by angle
         // addition from the step's start), so the two agree bit for bit where the error
         // estimate accepts a single sub-step.
         let base = dynamics.pose(&self.state);
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives_near(&PlantState::from_vector(v), &u, &load, &base)
+                .derivatives_near(&PlantState::from_vector(v), &u, load, &base)
                 .to_vector()
         };
         let (v, n) = if h == 0.0 {
@@ -452,12 +453,13 @@ impl Plant {
             return Err(PlantError::InvalidStep { h, max_step });
         }
         let (u, load) = (self.u, self.load);
+        let load = load.active();
         let a = &self.params.actuator;
         // The open side of each valve, for the clamp's kink and flags below.
         let side = u.map(|u| open_side(spool_displacement(a, u)));
         if h == 0.0 {
             let (slope, tau, pose) =
-                dynamics.derivatives_link_torque_and_pose(&self.state, &u, &load);
+                dynamics.derivatives_link_torque_and_pose(&self.state, &u, load);
             return finish(self.state, &side, a.ps, 0, 0, (slope.omega_m, tau, pose));
         }
         let budget = substep_budget(h);
@@ -481,12 +483,12 @@ impl Plant {
         };
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives_near(&PlantState::from_vector(v), &u, &load, &base)
+                .derivatives_near(&PlantState::from_vector(v), &u, load, &base)
                 .to_vector()
         };
         let fsal = |v: &SVector<f64, 9>| {
             let x = PlantState::from_vector(v);
-            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&x, &u, &load);
+            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&x, &u, load);
             (slope.to_vector(), (slope.omega_m, tau, pose))
         };
         // The valve clamp's kink: a joint's pressure margin Ps − sgn(xv) PL changes sign.

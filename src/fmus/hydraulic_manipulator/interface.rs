@@ -120,6 +120,7 @@ pub const PORTS: &[Var] = &[
     real("p_tip", 32)
         .joints()
         .output()
+        .computed("tip_position()")
         .unit("m")
         .about("Wrist-centre position, base-frame component {i} (origin at the shoulder joint on the waist axis, z up)")
         .depends(&["theta0[2]", "theta0[3]", "l2", "l3"])
@@ -127,6 +128,7 @@ pub const PORTS: &[Var] = &[
     real("v_tip", 35)
         .joints()
         .output()
+        .computed("tip_velocity()")
         .unit("m/s")
         .about("Wrist-centre velocity J(theta) dtheta/dt, base-frame component {i}")
         .depends(&[]),

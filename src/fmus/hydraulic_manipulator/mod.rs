@@ -10,10 +10,9 @@
 
 use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
-use crate::plant::load::TipTrig;
 use crate::plant::{
     equilibrium, substep_budget, Dynamics, ExternalLoad, JointLimits, Plant, PlantParams, PoseTrig,
-    PreparedStep, Reach, StepControl,
+    PreparedStep, StepControl,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -65,18 +64,11 @@ fn prepare(params: &PlantParams, max_step: f64, tolerance: Option<f64>) -> Prepa
 
 impl HydraulicManipulator {
     /// The held outputs of the current state, with its θ̈m and link torque T (under
-    /// `self.plant.load`) and, when known, the link angles' sines and cosines there.
-    fn publish(&mut self, alpha_m: Vector3<f64>, tau: Vector3<f64>, pose: Option<PoseTrig>) {
+    /// `self.plant.load`).
+    fn publish(&mut self, alpha_m: Vector3<f64>, tau: Vector3<f64>) {
         let x = &self.plant.state;
-        let arm = &self.plant.params.arm;
         let ng = self.plant.params.actuator.ng;
         let (theta, omega) = (x.theta_m * ng, x.omega_m * ng);
-        let pose = pose.unwrap_or_else(|| PoseTrig::of(&theta));
-        let reach = Reach {
-            l2: arm.l2,
-            l3: arm.l3,
-        };
-        let (p_tip, v_tip) = reach.position_and_velocity_at(&TipTrig::at(theta[0], &pose), &omega);
         self.io.publish(&Outputs {
             theta_m: x.theta_m.into(),
             omega_m: x.omega_m.into(),
@@ -85,10 +77,18 @@ impl HydraulicManipulator {
             omega: omega.into(),
             p_l: x.p_l.into(),
             tau: tau.into(),
-            p_tip: p_tip.into(),
-            v_tip: v_tip.into(),
         });
         self.published_load = Some(self.plant.load);
+    }
+
+    /// p_tip of the current state: computed when read.
+    fn tip_position(&self) -> [f64; 3] {
+        self.plant.tip_position().into()
+    }
+
+    /// v_tip of the current state: computed when read.
+    fn tip_velocity(&self) -> [f64; 3] {
+        self.plant.tip_velocity().into()
     }
 
     /// The held load inputs.
@@ -103,7 +103,7 @@ impl HydraulicManipulator {
     fn republish(&mut self) {
         let (alpha_m, tau) = Dynamics::new(&self.plant.params)
             .motor_acceleration_and_link_torque_under(&self.plant.state, &self.plant.load);
-        self.publish(alpha_m, tau, None);
+        self.publish(alpha_m, tau);
     }
 
     /// After a parameter (or integrator.max_step) is set: the step's constants are stale.
@@ -269,7 +269,7 @@ impl FmuModel for HydraulicManipulator {
                 }
             })?;
         self.pose = Some(stepped.pose);
-        self.publish(stepped.alpha_m, stepped.tau, Some(stepped.pose));
+        self.publish(stepped.alpha_m, stepped.tau);
         self.report_edges(time + h, stepped.report.pressure_saturated, log);
         Ok(())
     }
@@ -283,7 +283,7 @@ impl FmuModel for HydraulicManipulator {
         if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
             return Err("the state's motor accelerations or link torques are not finite".into());
         }
-        self.publish(alpha_m, tau, None);
+        self.publish(alpha_m, tau);
         self.prepared = Some(prepare(&self.plant.params, self.max_step, self.tolerance));
         self.limit_excursion = self.plant.excursion(&JointLimits::TABLE_1);
         self.pressure_saturated = self.plant.pressure_saturated();

@@ -15,6 +15,8 @@ pub struct PassThroughPlant {
     /// The real plant's limit and clamp flags: a pass-through never raises them.
     limit_excursion: [bool; 3],
     pressure_saturated: [bool; 3],
+    /// p_tip and v_tip (computed on read in the real plant): the held u, like the other outputs.
+    tip: [f64; 3],
 }
 
 impl FmuModel for PassThroughPlant {
@@ -24,6 +26,7 @@ impl FmuModel for PassThroughPlant {
             io: vars::Io::default(),
             limit_excursion: [false; 3],
             pressure_saturated: [false; 3],
+            tip: [0.0; 3],
         }
     }
 
@@ -39,6 +42,14 @@ impl FmuModel for PassThroughPlant {
 }
 
 impl PassThroughPlant {
+    fn tip_position(&self) -> [f64; 3] {
+        self.tip
+    }
+
+    fn tip_velocity(&self) -> [f64; 3] {
+        self.tip
+    }
+
     /// Every Real output of joint i becomes `y[i]`.
     fn publish(&mut self, y: [f64; 3]) {
         self.io.publish(&vars::Outputs {
@@ -49,8 +60,7 @@ impl PassThroughPlant {
             omega: y,
             p_l: y,
             tau: y,
-            p_tip: y,
-            v_tip: y,
         });
+        self.tip = y;
     }
 }
