@@ -7,6 +7,9 @@
 //! from the vertical has R = Rz(θ1) Ry(φ) with its line along body z (upright zero), its joint
 //! axis along body y and its in-plane normal along body x.
 
+mod common;
+
+use common::rotations::{ry, rz};
 use hydro_pismc::plant::{evaluate, ArmParams};
 use nalgebra::{Matrix3, Vector3};
 
@@ -30,16 +33,6 @@ impl Rng {
             self.uniform(lo, hi),
         )
     }
-}
-
-fn rz(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
-}
-
-fn ry(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
 }
 
 /// Kinetic energy T(θ, θ̇) and potential V(θ) of the arm with payload `mp`.

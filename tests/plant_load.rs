@@ -6,23 +6,15 @@
 
 mod common;
 
+use common::rotations::{ry, rz};
+
 use hydro_pismc::fmi::{Instance, Logger};
 use hydro_pismc::fmus::HydraulicManipulator;
 use hydro_pismc::plant::{
     equilibrium, mass_matrix, ArmParams, Dynamics, ExternalLoad, Plant, PlantParams, PlantState,
     Reach,
 };
-use nalgebra::{Matrix3, Vector3};
-
-fn rz(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
-}
-
-fn ry(a: f64) -> Matrix3<f64> {
-    let (s, c) = a.sin_cos();
-    Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
-}
+use nalgebra::Vector3;
 
 /// The wrist from the links' rotations: shoulder at the origin, each link along its body z.
 fn wrist(p: &ArmParams, th: &Vector3<f64>) -> Vector3<f64> {
