@@ -13,6 +13,16 @@ The time grid is exact (t_k = k·h, never accumulated). The default master is Ga
 controller first: at t_k the controller's inputs are set from the plant's outputs, the controller
 steps (its u is the command for [t_k, t_k + h]), u goes to the plant, the plant steps. ``jacobi``
 steps both on the outputs of t_k and then exchanges, which adds one sample of delay.
+
+A third unit, an environment FMU (``run(..., environment_fmu=...)``, e.g. the ContactWall FMU of
+``hydro-pismc contact build``), is wired by name: every input of the environment from the plant's
+output of that name (``p_tip[i]``, ``v_tip[i]``), every environment output that names a plant input
+into it (``f_tip[i]``). Gauss–Seidel then goes environment, controller, plant: at t_k the
+environment samples the plant's outputs of t_k and steps, its force goes to the plant, then the
+plant's outputs of t_k are read for the controller (``alpha_m`` depends directly on ``f_tip``, so
+it is read after f_k is set), the controller steps, and the plant steps with u_k and f_k.
+``jacobi`` steps all three on the outputs of t_k and then exchanges. Without an environment the
+loop is the two-unit one, call for call.
 """
 
 from __future__ import annotations
@@ -52,6 +62,8 @@ class Scenario:
     changes: tuple = ()
     #: A short tag for names and labels when ``changes`` is not empty.
     tag: str = ""
+    #: Start values of the environment FMU (run's ``environment_fmu``), by name.
+    environment: dict = field(default_factory=dict)
 
     @property
     def name(self) -> str:
@@ -71,6 +83,12 @@ class Result:
     u_max: float
     wall_time_s: float
     fmu_time_s: float  # of wall_time_s, spent inside FMU calls
+    #: With an environment FMU only (else None): the plant's p_tip, v_tip at t_k, (n, 3), m, m/s.
+    p_tip: np.ndarray | None = None
+    v_tip: np.ndarray | None = None
+    #: Every output of the environment after its step from t_k (what it holds over
+    #: [t_k, t_k + h]), by name, (n,) each; e.g. f_tip[1..3], penetration, f_normal.
+    environment: dict | None = None
 
 
 class _Arrays:
@@ -100,9 +118,14 @@ def run(
     controller_fmu: str | Path,
     scenario: Scenario,
     *,
+    environment_fmu: str | Path | None = None,
     progress: bool = False,
 ) -> Result:
-    """Run the closed loop of ``scenario``; FMU paths may be .fmu files or extracted folders."""
+    """Run the closed loop of ``scenario``; FMU paths may be .fmu files or extracted folders.
+
+    With ``environment_fmu`` a third unit joins the loop, wired by name (module docstring)."""
+    if environment_fmu is not None:
+        return _run_with_environment(plant_fmu, controller_fmu, environment_fmu, scenario, progress=progress)
     if scenario.law not in LAWS:
         raise ValueError(f"law must be one of {sorted(LAWS)}, not {scenario.law!r}")
     if scenario.master not in ("gauss-seidel", "jacobi"):
@@ -180,6 +203,153 @@ def run(
         wall_time_s=wall,
         fmu_time_s=fmu_time,
     )
+
+
+def _run_with_environment(
+    plant_fmu: str | Path,
+    controller_fmu: str | Path,
+    environment_fmu: str | Path,
+    scenario: Scenario,
+    *,
+    progress: bool = False,
+) -> Result:
+    """run() with a third unit (module docstring): the same loop, the environment first."""
+    if scenario.law not in LAWS:
+        raise ValueError(f"law must be one of {sorted(LAWS)}, not {scenario.law!r}")
+    if scenario.master not in ("gauss-seidel", "jacobi"):
+        raise ValueError("master must be 'gauss-seidel' or 'jacobi'")
+    h = scenario.h
+    n = int(round(scenario.t_end / h))
+    with Fmu(plant_fmu, instance_name="plant") as plant, Fmu(
+        controller_fmu, instance_name="controller"
+    ) as ctrl, Fmu(environment_fmu, instance_name="environment") as env:
+        plant.initialize({"payload": scenario.payload, **scenario.plant})
+        ctrl.initialize({"law": LAWS[scenario.law], **scenario.controller})
+        env.initialize(dict(scenario.environment))
+        u_max = ctrl.get1("u_max")
+
+        # The wiring, by name: environment inputs from the plant's outputs, environment outputs
+        # that are plant inputs into the plant.
+        plant_outputs, plant_inputs = set(plant.names("output")), set(plant.names("input"))
+        env_in_names = env.names("input")
+        missing = [x for x in env_in_names if x not in plant_outputs]
+        if missing:
+            raise ValueError(f"environment inputs without a plant output of that name: {missing}")
+        env_out_names = env.names("output")
+        to_plant = [x for x in env_out_names if x in plant_inputs]
+        if not to_plant:
+            raise ValueError("the environment has no output that names a plant input")
+        tip = [f"{b}[{i}]" for b in ("p_tip", "v_tip") for i in JOINTS]
+        plant_env = _Arrays(plant, env_in_names)
+        env_in = _Arrays(env, env_in_names)
+        # The plant's inputs first in the environment's output block, so one memmove passes them.
+        env_out = _Arrays(env, to_plant + [x for x in env_out_names if x not in to_plant])
+        plant_f = _Arrays(plant, to_plant)
+        plant_tip = _Arrays(plant, tip)
+
+        plant_out = _Arrays(plant, STATE + [f"theta[{i}]" for i in JOINTS] + [f"p_L[{i}]" for i in JOINTS])
+        ctrl_in = _Arrays(ctrl, STATE)
+        ctrl_out = _Arrays(
+            ctrl, [f"{b}[{i}]" for b in ("u", "sigma", "theta_d", "e") for i in JOINTS]
+        )
+        plant_in = _Arrays(plant, [f"u[{i}]" for i in JOINTS])
+        ps, cs, es = plant.slave, ctrl.slave, env.slave
+        pc, cc, ec = ps.component, cs.component, es.component
+        units = {"plant": plant, "controller": ctrl, "environment": env}
+        changes: dict[int, list] = {}
+        for t_change, unit, values in scenario.changes:
+            if unit not in units:
+                raise ValueError(f"a change names 'plant', 'controller' or 'environment', not {unit!r}")
+            changes.setdefault(int(round(t_change / h)), []).append((units[unit], values))
+
+        log_plant = np.full((n, plant_out.n), np.nan)
+        log_ctrl = np.full((n, ctrl_out.n), np.nan)
+        log_tip = np.full((n, plant_tip.n), np.nan)
+        log_env = np.full((n, env_out.n), np.nan)
+        fmu_time = 0.0
+        started = wallclock.perf_counter()
+        tick = max(1, n // 20)
+        clock = wallclock.perf_counter
+        jacobi = scenario.master == "jacobi"
+        for k in range(n):
+            t = k * h
+            c0 = clock()
+            for unit, values in changes.get(k, ()):
+                unit.set(values)
+            ps.fmi2GetReal(pc, plant_env.vr, plant_env.n, plant_env.value)
+            ctypes.memmove(env_in.value, plant_env.value, ctypes.sizeof(env_in.value))
+            es.fmi2SetReal(ec, env_in.vr, env_in.n, env_in.value)
+            es.fmi2DoStep(ec, t, h, 1)
+            if not jacobi:
+                # f_k reaches the plant before its outputs of t_k are read (alpha_m depends on it).
+                es.fmi2GetReal(ec, env_out.vr, env_out.n, env_out.value)
+                ctypes.memmove(plant_f.value, env_out.value, ctypes.sizeof(plant_f.value))
+                ps.fmi2SetReal(pc, plant_f.vr, plant_f.n, plant_f.value)
+            ps.fmi2GetReal(pc, plant_out.vr, plant_out.n, plant_out.value)
+            ps.fmi2GetReal(pc, plant_tip.vr, plant_tip.n, plant_tip.value)
+            ctypes.memmove(ctrl_in.value, plant_out.value, ctypes.sizeof(ctrl_in.value))
+            cs.fmi2SetReal(cc, ctrl_in.vr, ctrl_in.n, ctrl_in.value)
+            cs.fmi2DoStep(cc, t, h, 1)
+            if jacobi:
+                # All three step on the outputs of t_k: the plant still holds u_{k-1}, f_{k-1}.
+                ps.fmi2DoStep(pc, t, h, 1)
+                es.fmi2GetReal(ec, env_out.vr, env_out.n, env_out.value)
+                ctypes.memmove(plant_f.value, env_out.value, ctypes.sizeof(plant_f.value))
+                ps.fmi2SetReal(pc, plant_f.vr, plant_f.n, plant_f.value)
+                cs.fmi2GetReal(cc, ctrl_out.vr, ctrl_out.n, ctrl_out.value)
+                ctypes.memmove(plant_in.value, ctrl_out.value, ctypes.sizeof(plant_in.value))
+                ps.fmi2SetReal(pc, plant_in.vr, plant_in.n, plant_in.value)
+            else:
+                cs.fmi2GetReal(cc, ctrl_out.vr, ctrl_out.n, ctrl_out.value)
+                ctypes.memmove(plant_in.value, ctrl_out.value, ctypes.sizeof(plant_in.value))
+                ps.fmi2SetReal(pc, plant_in.vr, plant_in.n, plant_in.value)
+                ps.fmi2DoStep(pc, t, h, 1)
+            fmu_time += clock() - c0
+            log_plant[k] = plant_out.value
+            log_ctrl[k] = ctrl_out.value
+            log_tip[k] = plant_tip.value
+            log_env[k] = env_out.value
+            if progress and (k % tick == tick - 1 or k == n - 1):
+                _progress(k, n, started)
+        wall = wallclock.perf_counter() - started
+        env_names = to_plant + [x for x in env_out_names if x not in to_plant]
+
+    return Result(
+        scenario=scenario,
+        t=np.arange(n) * h,
+        theta=log_plant[:, 9:12],
+        p_l=log_plant[:, 12:15],
+        u=log_ctrl[:, 0:3],
+        sigma=log_ctrl[:, 3:6],
+        theta_d=log_ctrl[:, 6:9],
+        error=log_ctrl[:, 9:12],
+        u_max=u_max,
+        wall_time_s=wall,
+        fmu_time_s=fmu_time,
+        p_tip=log_tip[:, 0:3],
+        v_tip=log_tip[:, 3:6],
+        environment={name: log_env[:, j] for j, name in enumerate(env_names)},
+    )
+
+
+def contact_metrics(r: Result) -> dict:
+    """Contact figures of a run with the ContactWall environment (its outputs ``penetration`` and
+    ``f_normal``): first contact time (s, None without contact), max penetration (m), peak normal
+    force (N), and per joint the max |θ − θd| (deg) before and after the first contact."""
+    if r.environment is None or "penetration" not in r.environment or "f_normal" not in r.environment:
+        raise ValueError("contact_metrics needs a run with an environment that outputs penetration and f_normal")
+    pen, f = r.environment["penetration"], r.environment["f_normal"]
+    inside = np.flatnonzero(pen > 0.0)
+    err = np.degrees(np.abs(r.error))
+    first = int(inside[0]) if inside.size else None
+    return {
+        "first_contact_s": None if first is None else float(r.t[first]),
+        "max_penetration_m": float(max(pen.max(), 0.0)),
+        "peak_force_n": float(f.max()),
+        "final_force_n": float(f[-1]),
+        "max_error_before_contact_deg": (err if first is None else err[:first]).max(axis=0).tolist(),
+        "max_error_after_contact_deg": [float("nan")] * 3 if first is None else err[first:].max(axis=0).tolist(),
+    }
 
 
 def metrics(r: Result) -> dict:
