@@ -11,6 +11,7 @@ HP=.venv/bin/hydro-pismc  # installed by setup.sh (pip install -e .)
 mkdir -p out
 "$HP" reference --fmu dist/HydraulicManipulator.fmu \
     --png out/plant_open_loop.png --csv out/plant_open_loop.csv
+"$HP" contact build --out dist/ContactWall.fmu
 "$HP" study --plant dist/HydraulicManipulator.fmu \
-    --controller dist/PismcController.fmu --out out
+    --controller dist/PismcController.fmu --environment dist/ContactWall.fmu --out out
 echo "[run] FMUs in dist/, results in out/ (figures, summary.md, summary.csv, runs/)"

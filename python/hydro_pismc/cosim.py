@@ -368,7 +368,8 @@ def metrics(r: Result) -> dict:
 
 
 def write_csv(r: Result, path: str | Path) -> None:
-    """One row per sample: t, θ, θd, e (deg), u, σ (V), p_L (bar)."""
+    """One row per sample: t, θ, θd, e (deg), u, σ (V), p_L (bar); with an environment also
+    p_tip (m), v_tip (m/s) and the environment's outputs (by their names)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     header = ["t"]
@@ -385,6 +386,9 @@ def write_csv(r: Result, path: str | Path) -> None:
             r.p_l * 1e-5,
         ]
     )
+    if r.environment is not None:
+        header += [f"{b}[{i}]" for b in ("p_tip", "v_tip") for i in JOINTS] + list(r.environment)
+        data = np.column_stack([data, r.p_tip, r.v_tip, *r.environment.values()])
     with path.open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(header)

@@ -25,6 +25,7 @@ COMMANDS: dict[str, str] = {
     "binaries": "a binary's format, machine, exports and newest GLIBC version",
     "icon": "draw an FMU's model.png",
     "ssp": "the closed loop as an SSP archive (dist/HydraulicPismc.ssp)",
+    "contact": "the ContactWall environment FMU (pythonfmu): build it, its stiffness and stability figures",
     "tables": "the README's interface tables from the model descriptions (--update-readme, --check-readme)",
     "bench": "throughput: criterion, fmpy loop vs the pass-through floor, native runner, numpy",
     "instructions": "callgrind instructions per closed-loop step, plant doStep and controller doStep",

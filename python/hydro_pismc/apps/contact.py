@@ -51,9 +51,9 @@ C = 2.0e3
 OFFSET = 0.45
 NORMAL = (0.0, 0.0, 1.0)
 
-#: Where the default move meets the floor (PISMC, either payload; the link angles at the first
-#: sample inside the wall, rad, from ``hydro-pismc contact design --measure``'s run).
-CONTACT_POSE = (math.radians(76.6), math.radians(-73.9), math.radians(36.9))
+#: Where the default move meets the floor: the link angles at the first sample inside the wall,
+#: rad (PISMC continuous, 0 and 10 kg, t = 1.351 s; tests/python/test_contact.py measures it).
+CONTACT_POSE = (math.radians(75.6), math.radians(-75.5), math.radians(37.6))
 
 
 def tip_position(theta, l2: float = PLANT_DEFAULTS["l2"], l3: float = PLANT_DEFAULTS["l3"]) -> np.ndarray:

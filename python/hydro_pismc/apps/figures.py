@@ -1,4 +1,5 @@
-"""Figures of the closed-loop study (the paper's Figs. 1–5) and the controller's reference plot."""
+"""Figures of the closed-loop study (the paper's Figs. 1–5, pick and place, contact) and the
+controller's reference plot."""
 
 from __future__ import annotations
 
@@ -63,6 +64,29 @@ def commands(results: list[tuple[str, Result]], title: str, png: str | Path) -> 
         for i, ax in enumerate(axes):
             ax.plot(r.t, r.u[:, i], label=label, lw=0.6)
     axes[0].legend(fontsize=8)
+    _save(fig, png)
+
+
+def contact(results: list[tuple[str, Result]], floor: float, title: str, png: str | Path) -> None:
+    """Runs with the ContactWall floor: the wrist centre's height against the floor, the normal
+    contact force and the joint errors."""
+    fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
+    fig.suptitle(title)
+    axes[0].axhline(floor, color="k", lw=0.8, ls="--", label=f"floor z = {floor:g} m")
+    for label, r in results:
+        line, = axes[0].plot(r.t, r.p_tip[:, 2], label=label, lw=0.9)
+        axes[1].plot(r.t, r.environment["f_normal"], lw=0.8, color=line.get_color())
+        for i in range(3):
+            axes[2 + i].plot(r.t, np.degrees(r.error[:, i]), lw=0.9, color=line.get_color())
+    axes[0].set_ylabel("tip height z (m)")
+    axes[0].legend(fontsize=8)
+    axes[1].set_ylabel("contact force f_n (N)")
+    for i, name in enumerate(JOINT_NAMES):
+        axes[2 + i].set_ylabel("θ − θd (deg)")
+        axes[2 + i].set_title(name, fontsize=9, loc="left")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("t (s)")
     _save(fig, png)
 
 

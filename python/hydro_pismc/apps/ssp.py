@@ -1,7 +1,7 @@
 """The closed loop as an SSP 1.0 archive (System Structure and Parameterization).
 
     hydro-pismc ssp --out dist/HydraulicPismc.ssp [--payload 10] \
-        [--law ijc] [--compensate-delay]
+        [--law ijc] [--compensate-delay] [--environment dist/ContactWall.fmu]
 
 ``HydraulicPismc.ssp`` is a zip with
 
@@ -15,6 +15,11 @@
   and ``compensate_delay`` (false by default; true for a Jacobi master such as libcosim).
   DefaultExperiment: 0 … 4 s.
 - ``resources/``: the two packaged FMUs, byte for byte as in ``dist/``.
+
+With ``--environment dist/ContactWall.fmu`` (issue 19) a third component, ``environment``, joins:
+its connectors are its inputs and outputs, and it is wired by name like the other two: each of its
+inputs from the plant's output of that name (``p_tip[i]``, ``v_tip[i]``), each of its outputs that
+names a plant input into the plant (``f_tip[i]``); ``resources/`` then holds its FMU too.
 
 Note for SSP masters: the controller is sampled-data and should step before the plant
 (Gauss–Seidel, MODEL.md §8); SSP 1.0 has no way to say so, and a Jacobi master (fmpy's SSP
@@ -94,34 +99,60 @@ def _component(name: str, fmu_name: str, md: mdx.ModelDescription, params: dict)
     return "\n".join(out)
 
 
+def environment_connections(plant: mdx.ModelDescription, env: mdx.ModelDescription) -> list:
+    """The environment's wiring by name, as CONNECTIONS entries: its inputs from the plant's
+    outputs of the same name, its outputs that name a plant input into the plant."""
+    plant_outputs = {v.name for v in plant.variables if v.causality == "output"}
+    plant_inputs = {v.name for v in plant.variables if v.causality == "input"}
+    inputs = [v.name for v in env.variables if v.causality == "input"]
+    missing = [n for n in inputs if n not in plant_outputs]
+    if missing:
+        raise ValueError(f"environment inputs without a plant output of that name: {missing}")
+    outputs = [v.name for v in env.variables if v.causality == "output" and v.name in plant_inputs]
+    if not outputs:
+        raise ValueError("the environment has no output that names a plant input")
+    return [("plant", "environment", inputs), ("environment", "plant", outputs)]
+
+
 def system_structure(plant: mdx.ModelDescription, ctrl: mdx.ModelDescription, payload: float, law: str,
                      plant_file: str, ctrl_file: str, compensate_delay: bool = False,
-                     stop_time: float = 4.0) -> str:
-    """The SystemStructure.ssd text."""
-    for src, dst, names in CONNECTIONS:
+                     stop_time: float = 4.0, env: mdx.ModelDescription | None = None,
+                     env_file: str | None = None) -> str:
+    """The SystemStructure.ssd text (with ``env``, the three-unit system)."""
+    mds = {"plant": plant, "controller": ctrl}
+    wiring = list(CONNECTIONS)
+    if env is not None:
+        mds["environment"] = env
+        wiring += environment_connections(plant, env)
+    for src, dst, names in wiring:
         for n in names:
-            a = (plant if src == "plant" else ctrl).variable(n)
-            b = (plant if dst == "plant" else ctrl).variable(n)
+            a = mds[src].variable(n)
+            b = mds[dst].variable(n)
             if (a.causality, b.causality) != ("output", "input") or a.type != b.type:
                 raise ValueError(f"{src}.{n} ({a.causality} {a.type}) cannot feed {dst}.{n} ({b.causality} {b.type})")
     ctrl_params = {"law": LAWS[law], "compensate_delay": bool(compensate_delay)}
     connections = "\n".join(
         f'      <ssd:Connection startElement="{s}" startConnector="{n}" endElement="{d}" endConnector="{n}"/>'
-        for s, d, names in CONNECTIONS for n in names
+        for s, d, names in wiring for n in names
     )
+    environment = "" if env is None else "\n" + _component("environment", env_file, env, {})
+    description = (
+        "Hydraulic 3-DOF manipulator under PISMC: the controller samples the plant's motor state X and "
+        "commands the servo valves u. Step the controller before the plant (Gauss-Seidel); a Jacobi "
+        "master adds one sample of delay.")
+    if env is not None:
+        description += (" The environment samples the wrist centre (p_tip, v_tip) and returns the contact "
+                        "force f_tip; step it first.")
     return f"""<?xml version="1.0" encoding="UTF-8"?>
 <ssd:SystemStructureDescription version="1.0" name="HydraulicPismc"
   xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon"
   xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription"
   xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues"
   generationTool="hydro-pismc hydro_pismc.apps.ssp">
-  <ssd:System name="HydraulicPismc" description={quoteattr(
-        "Hydraulic 3-DOF manipulator under PISMC: the controller samples the plant's motor state X and "
-        "commands the servo valves u. Step the controller before the plant (Gauss-Seidel); a Jacobi "
-        "master adds one sample of delay.")}>
+  <ssd:System name="HydraulicPismc" description={quoteattr(description)}>
     <ssd:Elements>
 {_component("plant", plant_file, plant, {"payload": payload})}
-{_component("controller", ctrl_file, ctrl, ctrl_params)}
+{_component("controller", ctrl_file, ctrl, ctrl_params)}{environment}
     </ssd:Elements>
     <ssd:Connections>
 {connections}
@@ -134,12 +165,16 @@ def system_structure(plant: mdx.ModelDescription, ctrl: mdx.ModelDescription, pa
 
 def build(out: str | Path, plant_fmu: str | Path = DIST / "HydraulicManipulator.fmu",
           controller_fmu: str | Path = DIST / "PismcController.fmu", payload: float = 10.0,
-          law: str = "pismc_continuous", compensate_delay: bool = False) -> Path:
+          law: str = "pismc_continuous", compensate_delay: bool = False,
+          environment_fmu: str | Path | None = None) -> Path:
     if law not in LAWS:
         raise ValueError(f"law must be one of {sorted(LAWS)}")
     plant_fmu, controller_fmu, out = Path(plant_fmu), Path(controller_fmu), Path(out)
+    env_fmu = None if environment_fmu is None else Path(environment_fmu)
     ssd = system_structure(_md_of(plant_fmu), _md_of(controller_fmu), payload, law,
-                           plant_fmu.name, controller_fmu.name, compensate_delay)
+                           plant_fmu.name, controller_fmu.name, compensate_delay,
+                           env=None if env_fmu is None else _md_of(env_fmu),
+                           env_file=None if env_fmu is None else env_fmu.name)
     out.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="hydro_pismc_ssp_") as tmp:
         stage = Path(tmp)
@@ -147,6 +182,8 @@ def build(out: str | Path, plant_fmu: str | Path = DIST / "HydraulicManipulator.
         (stage / "SystemStructure.ssd").write_text(ssd, encoding="utf-8")
         shutil.copyfile(plant_fmu, stage / "resources" / plant_fmu.name)
         shutil.copyfile(controller_fmu, stage / "resources" / controller_fmu.name)
+        if env_fmu is not None:
+            shutil.copyfile(env_fmu, stage / "resources" / env_fmu.name)
         write_zip(stage, out)
     return out
 
@@ -179,8 +216,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--law", choices=sorted(LAWS), default="pismc_continuous")
     ap.add_argument("--compensate-delay", action="store_true",
                     help="for Jacobi masters (libcosim): the controller compensates their one-sample delay")
+    ap.add_argument("--environment", type=Path, default=None,
+                    help="a third component wired by name, e.g. dist/ContactWall.fmu (hydro-pismc contact build)")
     args = ap.parse_args(argv)
-    path = build(args.out, args.plant, args.controller, args.payload, args.law, args.compensate_delay)
+    path = build(args.out, args.plant, args.controller, args.payload, args.law, args.compensate_delay,
+                 args.environment)
     print(f"[ssp] wrote {path} ({path.stat().st_size} bytes)")
     return 0
 
