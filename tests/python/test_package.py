@@ -61,6 +61,9 @@ def test_archive_layout_and_fixed_timestamps(plant_fmu):
         assert f"<code>{v.name}</code>" in index, v.name
     assert '<img src="reference_run.png"' in index
     assert "(Jm I + ng² M(θ))" in index and "Kq = Cd · w · sqrt" in index
+    # The tip and the external loads (issue 19): p_tip, J = ∂p_tip/∂θ, v_tip = J θ̇, T_ext in the dynamics.
+    assert "p_tip = [ rp c1,   rp s1,   l2 c2 + l3 c23 ]" in index and "v_tip = J(θ) θ̇" in index
+    assert "T_ext = tau_ext + J(θ)ᵀ f_tip" in index and "ng (c(θ, θ̇) + g(θ) − T_ext)" in index
 
 
 def test_documentation_table_has_units_defaults_and_ranges(plant_fmu):
