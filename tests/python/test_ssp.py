@@ -44,8 +44,9 @@ def test_fmpy_reads_it_and_it_matches_the_fmus(archive, fmus):
             assert zf.read(src) == fmu.read_bytes()  # the packaged FMU, byte for byte
             with zipfile.ZipFile(zf.open(src)) as inner:
                 mds[name] = mdx.parse(inner.read("modelDescription.xml"))
-    # Every connector is a variable of its FMU with the same kind (causality) and type; every input
-    # and output of each FMU is a connector.
+    # Every connector is a variable of its FMU with the same kind (causality) and type; every output
+    # and every connected input of each FMU is a connector, no unconnected input is (fmpy 0.3.32's
+    # SSP simulation would feed it from another connection's source).
     for name, md in mds.items():
         el = root.find(f"ssd:System/ssd:Elements/ssd:Component[@name='{name}']", NS)
         connectors = el.findall("ssd:Connectors/ssd:Connector", NS)
@@ -57,7 +58,9 @@ def test_fmpy_reads_it_and_it_matches_the_fmus(archive, fmus):
             (t,) = list(c)
             assert etree.QName(t).localname == v.type, c.get("name")
             seen.add(v.name)
-        assert {v.name for v in md.variables if v.causality in ("input", "output")} <= seen
+        fed = {c.endConnector for c in ssd.system.connections if c.endElement == name}
+        assert {v.name for v in md.variables if v.causality == "output"} | fed <= seen
+        assert not {v.name for v in md.variables if v.causality == "input"} - fed & seen
     # Connections: by name, output -> input of the same type, exactly the loop.
     got = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
     want = {("plant", f"{b}[{i}]", "controller", f"{b}[{i}]") for b in ("theta_m", "omega_m", "alpha_m") for i in (1, 2, 3)}

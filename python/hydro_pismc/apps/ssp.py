@@ -7,8 +7,11 @@
 
 - ``SystemStructure.ssd``: one system, ``HydraulicPismc``, with two components, ``plant``
   (``resources/HydraulicManipulator.fmu``) and ``controller`` (``resources/PismcController.fmu``).
-  Each component lists every input and output of its FMU as a connector (same name, kind =
-  causality, type = the FMU's type), plus the parameters the parameter set binds. The connections
+  Each component lists every output and every connected input of its FMU as a connector (same
+  name, kind = causality, type = the FMU's type), plus the parameters the parameter set binds; an
+  input no connection feeds (the plant's ``tau_ext``, the controller's ``theta_ref`` …) is left
+  out and keeps its start value (listed, fmpy 0.3.32's SSP simulation would wire it to another
+  connector's source). The connections
   join connectors by name: ``theta_m[i]``, ``omega_m[i]``, ``alpha_m[i]`` plant → controller and
   ``u[i]`` controller → plant. A parameter set binds ``payload`` on the plant (10 kg by default)
   and one binds the controller's ``law`` (an Integer: 1 pismc_continuous, 2 pismc_sign, 3 ijc)
@@ -77,8 +80,13 @@ def _parameter(v: mdx.Variable, value) -> str:
     return f"                  <ssv:Parameter name={quoteattr(v.name)}>{inner}</ssv:Parameter>"
 
 
-def _component(name: str, fmu_name: str, md: mdx.ModelDescription, params: dict) -> str:
-    connectors = [_connector(v) for v in md.variables if v.causality in ("input", "output")]
+def _component(name: str, fmu_name: str, md: mdx.ModelDescription, params: dict, connected: set) -> str:
+    # Every output, and the inputs a connection feeds: fmpy 0.3.32's SSP reader wires an input
+    # connector without a connection to the source of the input before it (get_connections keeps
+    # the previous start_p), e.g. the plant's tau_ext to the controller's u[3]; an input left out
+    # keeps its start value in every tool.
+    connectors = [_connector(v) for v in md.variables
+                  if v.causality == "output" or (v.causality == "input" and v.name in connected)]
     connectors += [_connector(md.variable(p)) for p in params]
     out = [f'      <ssd:Component name="{name}" type="application/x-fmu-sharedlibrary" '
            f'source="resources/{fmu_name}">',
@@ -135,7 +143,8 @@ def system_structure(plant: mdx.ModelDescription, ctrl: mdx.ModelDescription, pa
         f'      <ssd:Connection startElement="{s}" startConnector="{n}" endElement="{d}" endConnector="{n}"/>'
         for s, d, names in wiring for n in names
     )
-    environment = "" if env is None else "\n" + _component("environment", env_file, env, {})
+    fed = {name: {n for _, d, names in wiring if d == name for n in names} for name in mds}
+    environment = "" if env is None else "\n" + _component("environment", env_file, env, {}, fed["environment"])
     description = (
         "Hydraulic 3-DOF manipulator under PISMC: the controller samples the plant's motor state X and "
         "commands the servo valves u. Step the controller before the plant (Gauss-Seidel); a Jacobi "
@@ -151,8 +160,8 @@ def system_structure(plant: mdx.ModelDescription, ctrl: mdx.ModelDescription, pa
   generationTool="hydro-pismc hydro_pismc.apps.ssp">
   <ssd:System name="HydraulicPismc" description={quoteattr(description)}>
     <ssd:Elements>
-{_component("plant", plant_file, plant, {"payload": payload})}
-{_component("controller", ctrl_file, ctrl, ctrl_params)}{environment}
+{_component("plant", plant_file, plant, {"payload": payload}, fed["plant"])}
+{_component("controller", ctrl_file, ctrl, ctrl_params, fed["controller"])}{environment}
     </ssd:Elements>
     <ssd:Connections>
 {connections}
