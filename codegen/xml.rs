@@ -233,40 +233,30 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
             .map(|i| i + 1)
             .expect("dependencies were checked")
     };
-    x.open("ModelStructure", &[]);
-    x.open("Outputs", &[]);
-    for (i, s) in scalars
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.causality == Causality::Output)
-    {
-        let mut indices: Vec<usize> = s.direct.iter().map(|d| index_of(d)).collect();
+    // An `Unknown`: the variable at 0-based position `i` and the names it depends on.
+    let unknown = |x: &mut Xml, i: usize, names: &[String]| {
+        let mut indices: Vec<usize> = names.iter().map(|d| index_of(d)).collect();
         indices.sort_unstable();
         let list: Vec<String> = indices.iter().map(usize::to_string).collect();
+        let index = (i + 1).to_string();
         x.empty(
             "Unknown",
-            &[
-                ("index", &(i + 1).to_string()),
-                ("dependencies", &list.join(" ")),
-            ],
+            &[("index", &index), ("dependencies", &list.join(" "))],
         );
+    };
+    x.open("ModelStructure", &[]);
+    x.open("Outputs", &[]);
+    for (i, s) in scalars.iter().enumerate() {
+        if s.causality == Causality::Output {
+            unknown(&mut x, i, &s.direct);
+        }
     }
     x.close("Outputs");
     x.open("InitialUnknowns", &[]);
     for (i, s) in scalars.iter().enumerate() {
-        let Some(deps) = &s.dependencies else {
-            continue;
-        };
-        let mut indices: Vec<usize> = deps.iter().map(|d| index_of(d)).collect();
-        indices.sort_unstable();
-        let list: Vec<String> = indices.iter().map(usize::to_string).collect();
-        x.empty(
-            "Unknown",
-            &[
-                ("index", &(i + 1).to_string()),
-                ("dependencies", &list.join(" ")),
-            ],
-        );
+        if let Some(deps) = &s.dependencies {
+            unknown(&mut x, i, deps);
+        }
     }
     x.close("InitialUnknowns");
     x.close("ModelStructure");
