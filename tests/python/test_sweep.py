@@ -68,3 +68,15 @@ def test_designs():
     assert mc[0]["payload"] == mc[1]["payload"] and mc[0]["law"] != mc[1]["law"]  # paired samples
     assert all(0.7 <= s[f"f_{p}"] <= 1.3 for s in mc for p in sweep.PERTURBED)
     assert mc == sweep.monte_carlo(7, laws=["pismc_continuous", "ijc"], spread=0.3, seed=3)
+
+
+def test_the_cost_breakdown_adds_up():
+    """The per-run parts (issue 18): runner init + loop + the pipe exchange make the worker's
+    wall time; the scheduling share is what the runs' span on the workers leaves over."""
+    rows = [dict(error="", wall_s=0.040 + 0.002 * k, init_s=0.005, loop_s=0.030 + 0.002 * k)
+            for k in range(5)]
+    text = sweep.cost_breakdown(rows, runs_s=0.13, workers=2)
+    assert "worker wall 44.0 ms" in text
+    assert "instantiate + initialize 5.0 ms + loop 34.0 ms + exchange with the runner 5.0 ms" in text
+    # 0.13 s x 2 workers / 5 runs = 52 ms per run, the workers' mean wall 44 ms: 8 ms.
+    assert "scheduling and the client 8.0 ms per run" in text

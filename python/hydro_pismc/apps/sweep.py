@@ -64,7 +64,7 @@ METRICS = ("max_error_deg", "rms_error_deg", "final_error_deg", "tv_u_per_s", "t
 INPUT_COLUMNS = ["run_id", "law", "payload", "h", "t_end", "master"] + [f"f_{p}" for p in PERTURBED] + [
     "gamma_margin", "delta0"]
 OUTPUT_COLUMNS = [f"{m}[{i}]" for m in METRICS for i in (1, 2, 3)] + [
-    "max_error_deg_worst", "within_0p5deg", "backend", "worker", "wall_s", "error"]
+    "max_error_deg_worst", "within_0p5deg", "backend", "worker", "init_s", "loop_s", "wall_s", "error"]
 COLUMNS = INPUT_COLUMNS + OUTPUT_COLUMNS
 WITHIN_DEG = 0.5
 
@@ -261,6 +261,7 @@ def run_one(s: dict, nominal: dict, backend: str = "native", files_hint: tuple |
             if not out.get("ok"):
                 raise RuntimeError(out.get("error", "the runner reported a failure"))
             m = {k: [math.nan if x is None else x for x in out[k]] for k in METRICS}
+            row["init_s"], row["loop_s"] = out["init_s"], out["loop_s"]
         else:
             from ..cosim import Scenario, metrics, run
 
@@ -366,6 +367,32 @@ def write_table(rows: list[dict], path: str | Path) -> None:
         w.writeheader()
         for r in rows:
             w.writerow({k: r.get(k) for k in COLUMNS})
+
+
+def cost_breakdown(rows: list[dict], runs_s: float, workers: int | None) -> str:
+    """Where a sweep's time went, per run (medians over the runs, native backend): the runner's
+    instantiate + initialize (the controller's design and certificate) and its loop, the rest of
+    the worker's wall time (the scenario line and the JSON line through the pipe, row building),
+    and, with the worker count known, what the scheduler and the client add on top
+    (runs_s · workers / runs − mean worker wall time)."""
+    ok = [r for r in rows if not r["error"]]
+    if not ok:
+        return "cost per run: no successful run"
+    wall = [r["wall_s"] for r in ok]
+    parts = [f"cost per run (median): worker wall {np.median(wall) * 1e3:.1f} ms"]
+    timed = [r for r in ok if not math.isnan(r.get("init_s", math.nan))]
+    if timed:
+        init = np.median([r["init_s"] for r in timed])
+        loop = np.median([r["loop_s"] for r in timed])
+        rest = np.median([r["wall_s"] - r["init_s"] - r["loop_s"] for r in timed])
+        parts.append(f"= instantiate + initialize {init * 1e3:.1f} ms + loop {loop * 1e3:.1f} ms "
+                     f"+ exchange with the runner {rest * 1e3:.1f} ms")
+    if workers:
+        overhead = runs_s * workers / len(rows) - float(np.mean([r["wall_s"] for r in rows]))
+        parts[-1] += ";"
+        parts.append(f"scheduling and the client {overhead * 1e3:.1f} ms per run "
+                     f"(runs {runs_s:.1f} s x {workers} workers / {len(rows)} runs - mean worker wall)")
+    return " ".join(parts)
 
 
 def read_table(path: str | Path) -> list[dict]:
@@ -531,6 +558,7 @@ def main(argv: list[str] | None = None) -> int:
           f"{rows[0]['backend'] if rows else '-'}): cluster start-up + FMU shipping {timing['startup_s']:.1f} s, "
           f"runs {timing['runs_s']:.1f} s = {len(rows) / timing['runs_s']:.2f} runs/s "
           f"({len(rows) / wall:.2f} runs/s overall); wrote {args.out}")
+    print(cost_breakdown(rows, timing["runs_s"], args.workers if not args.scheduler else None))
     for law in laws:
         ok = [r for r in rows if r["law"] == law and not r["error"]]
         if ok:
