@@ -4,23 +4,20 @@ a Boolean to share a number; a tool that keys variables by number alone would th
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
 import pytest
+
+from hydro_pismc.model_description import ModelDescription, parse
 
 REPO = Path(__file__).resolve().parents[2]
 XMLS = sorted((REPO / "modelDescription").glob("*.xml"))
 RANGES = {"Real": range(1, 300), "Integer": range(301, 400), "Enumeration": range(301, 400), "Boolean": range(401, 500)}
 
 
-def _variables(root: ET.Element) -> list[tuple[str, str, int]]:
-    out = []
-    for v in root.iter("ScalarVariable"):
-        (kind,) = [c.tag for c in v if c.tag in ("Real", "Integer", "Enumeration", "Boolean", "String")]
-        out.append((v.get("name"), kind, int(v.get("valueReference"))))
-    return out
+def _variables(md: ModelDescription) -> list[tuple[str, str, int]]:
+    return [(v.name, v.type, v.value_reference) for v in md.variables]
 
 
 def _check(variables: list[tuple[str, str, int]]) -> None:
@@ -37,16 +34,16 @@ def test_there_are_model_descriptions():
 
 @pytest.mark.parametrize("xml", XMLS, ids=lambda p: p.stem)
 def test_committed_description(xml):
-    _check(_variables(ET.parse(xml).getroot()))
+    _check(_variables(parse(xml)))
 
 
 @pytest.mark.parametrize("xml", XMLS, ids=lambda p: p.stem)
 def test_packaged_description(xml):
     fmu = REPO / "dist" / f"{xml.stem}.fmu"
     with zipfile.ZipFile(fmu) as z:
-        root = ET.fromstring(z.read("modelDescription.xml"))
-    _check(_variables(root))
-    assert _variables(root) == _variables(ET.parse(xml).getroot())
+        packaged = parse(z.read("modelDescription.xml"))
+    _check(_variables(packaged))
+    assert _variables(packaged) == _variables(parse(xml))
 
 
 def test_the_check_finds_a_shared_number():
@@ -65,9 +62,8 @@ def test_the_python_law_table_is_the_declared_one():
     from hydro_pismc.cosim import LAWS
 
     for xml in ("PismcController.xml", "PassThroughController.xml"):
-        root = ET.parse(REPO / "modelDescription" / xml).getroot()
-        (law,) = [v for v in root.iter("ScalarVariable") if v.get("name") == "law"]
-        items = {name: int(value) for value, name in re.findall(r"(\d+) = (\w+) \(", law.get("description"))}
+        law = parse(REPO / "modelDescription" / xml).variable("law")
+        items = {name: int(value) for value, name in re.findall(r"(\d+) = (\w+) \(", law.description)}
         assert items == LAWS, xml
-        integer = law.find("Integer")
-        assert (int(integer.get("min")), int(integer.get("max"))) == (min(LAWS.values()), max(LAWS.values()))
+        assert law.type == "Integer"
+        assert (int(law.min), int(law.max)) == (min(LAWS.values()), max(LAWS.values()))
