@@ -113,6 +113,34 @@ def _progress(k: int, n: int, started: float) -> None:
         print(file=sys.stderr)
 
 
+def _check(scenario: Scenario) -> None:
+    if scenario.law not in LAWS:
+        raise ValueError(f"law must be one of {sorted(LAWS)}, not {scenario.law!r}")
+    if scenario.master not in ("gauss-seidel", "jacobi"):
+        raise ValueError("master must be 'gauss-seidel' or 'jacobi'")
+
+
+def _exchange(plant: Fmu, ctrl: Fmu) -> tuple[_Arrays, _Arrays, _Arrays, _Arrays]:
+    """The controller–plant buffers: the plant's logged outputs (the state first: the
+    controller's inputs), the controller's inputs and outputs (u first: the plant's input) and
+    the plant's input."""
+    plant_out = _Arrays(plant, STATE + [f"theta[{i}]" for i in JOINTS] + [f"p_L[{i}]" for i in JOINTS])
+    ctrl_in = _Arrays(ctrl, STATE)
+    ctrl_out = _Arrays(ctrl, [f"{b}[{i}]" for b in ("u", "sigma", "theta_d", "e") for i in JOINTS])
+    plant_in = _Arrays(plant, [f"u[{i}]" for i in JOINTS])
+    return plant_out, ctrl_in, ctrl_out, plant_in
+
+
+def _changes(scenario: Scenario, h: float, units: dict[str, Fmu]) -> dict[int, list]:
+    """The scenario's tunable changes by step index."""
+    changes: dict[int, list] = {}
+    for t_change, unit, values in scenario.changes:
+        if unit not in units:
+            raise ValueError(f"a change names one of {sorted(units)}, not {unit!r}")
+        changes.setdefault(int(round(t_change / h)), []).append((units[unit], values))
+    return changes
+
+
 def run(
     plant_fmu: str | Path,
     controller_fmu: str | Path,
@@ -126,10 +154,7 @@ def run(
     With ``environment_fmu`` a third unit joins the loop, wired by name (module docstring)."""
     if environment_fmu is not None:
         return _run_with_environment(plant_fmu, controller_fmu, environment_fmu, scenario, progress=progress)
-    if scenario.law not in LAWS:
-        raise ValueError(f"law must be one of {sorted(LAWS)}, not {scenario.law!r}")
-    if scenario.master not in ("gauss-seidel", "jacobi"):
-        raise ValueError("master must be 'gauss-seidel' or 'jacobi'")
+    _check(scenario)
     h = scenario.h
     n = int(round(scenario.t_end / h))
     with Fmu(plant_fmu, instance_name="plant") as plant, Fmu(
@@ -139,19 +164,10 @@ def run(
         ctrl.initialize({"law": LAWS[scenario.law], **scenario.controller})
         u_max = ctrl.get1("u_max")
 
-        plant_out = _Arrays(plant, STATE + [f"theta[{i}]" for i in JOINTS] + [f"p_L[{i}]" for i in JOINTS])
-        ctrl_in = _Arrays(ctrl, STATE)
-        ctrl_out = _Arrays(
-            ctrl, [f"{b}[{i}]" for b in ("u", "sigma", "theta_d", "e") for i in JOINTS]
-        )
-        plant_in = _Arrays(plant, [f"u[{i}]" for i in JOINTS])
+        plant_out, ctrl_in, ctrl_out, plant_in = _exchange(plant, ctrl)
         ps, cs = plant.slave, ctrl.slave
         pc, cc = ps.component, cs.component
-        changes: dict[int, list] = {}
-        for t_change, unit, values in scenario.changes:
-            if unit not in ("plant", "controller"):
-                raise ValueError(f"a change names 'plant' or 'controller', not {unit!r}")
-            changes.setdefault(int(round(t_change / h)), []).append((plant if unit == "plant" else ctrl, values))
+        changes = _changes(scenario, h, {"plant": plant, "controller": ctrl})
 
         # NaN-filled (every page touched) before the clock starts, as the native runner does:
         # the kernel's first-touch page faults are then in neither side's loop time.
@@ -214,10 +230,7 @@ def _run_with_environment(
     progress: bool = False,
 ) -> Result:
     """run() with a third unit (module docstring): the same loop, the environment first."""
-    if scenario.law not in LAWS:
-        raise ValueError(f"law must be one of {sorted(LAWS)}, not {scenario.law!r}")
-    if scenario.master not in ("gauss-seidel", "jacobi"):
-        raise ValueError("master must be 'gauss-seidel' or 'jacobi'")
+    _check(scenario)
     h = scenario.h
     n = int(round(scenario.t_end / h))
     with Fmu(plant_fmu, instance_name="plant") as plant, Fmu(
@@ -247,20 +260,10 @@ def _run_with_environment(
         plant_f = _Arrays(plant, to_plant)
         plant_tip = _Arrays(plant, tip)
 
-        plant_out = _Arrays(plant, STATE + [f"theta[{i}]" for i in JOINTS] + [f"p_L[{i}]" for i in JOINTS])
-        ctrl_in = _Arrays(ctrl, STATE)
-        ctrl_out = _Arrays(
-            ctrl, [f"{b}[{i}]" for b in ("u", "sigma", "theta_d", "e") for i in JOINTS]
-        )
-        plant_in = _Arrays(plant, [f"u[{i}]" for i in JOINTS])
+        plant_out, ctrl_in, ctrl_out, plant_in = _exchange(plant, ctrl)
         ps, cs, es = plant.slave, ctrl.slave, env.slave
         pc, cc, ec = ps.component, cs.component, es.component
-        units = {"plant": plant, "controller": ctrl, "environment": env}
-        changes: dict[int, list] = {}
-        for t_change, unit, values in scenario.changes:
-            if unit not in units:
-                raise ValueError(f"a change names 'plant', 'controller' or 'environment', not {unit!r}")
-            changes.setdefault(int(round(t_change / h)), []).append((units[unit], values))
+        changes = _changes(scenario, h, {"plant": plant, "controller": ctrl, "environment": env})
 
         log_plant = np.full((n, plant_out.n), np.nan)
         log_ctrl = np.full((n, ctrl_out.n), np.nan)
