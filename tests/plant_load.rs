@@ -23,10 +23,6 @@ fn wrist(p: &ArmParams, th: &Vector3<f64>) -> Vector3<f64> {
     r1 * ry(th[1]) * z * p.l2 + r1 * ry(th[1] + th[2]) * z * p.l3
 }
 
-fn reach(p: &ArmParams) -> Reach {
-    Reach { l2: p.l2, l3: p.l3 }
-}
-
 /// Angles spread over the Table 1 ranges.
 fn poses() -> Vec<Vector3<f64>> {
     let mut out = Vec::new();
@@ -44,7 +40,7 @@ fn poses() -> Vec<Vector3<f64>> {
 fn tip_position_is_the_wrist_of_the_rotated_links() {
     let p = ArmParams::default();
     for th in poses() {
-        let d = reach(&p).position(&th) - wrist(&p, &th);
+        let d = Reach::of(&p).position(&th) - wrist(&p, &th);
         assert!(d.norm() < 1e-15, "{th:?}: {d:?}");
     }
 }
@@ -52,7 +48,7 @@ fn tip_position_is_the_wrist_of_the_rotated_links() {
 #[test]
 fn jacobian_is_the_derivative_of_the_tip_position() {
     let p = ArmParams::default();
-    let r = reach(&p);
+    let r = Reach::of(&p);
     let eps = 1e-6;
     for th in poses() {
         let j = r.jacobian(&th);
@@ -115,7 +111,7 @@ fn energy(p: &PlantParams, x: &PlantState) -> f64 {
 fn power(p: &PlantParams, x: &PlantState, load: &ExternalLoad) -> f64 {
     let a = &p.actuator;
     let (th, w) = (x.theta_m * a.ng, x.omega_m * a.ng);
-    let v_tip = reach(&p.arm).velocity(&th, &w);
+    let v_tip = Reach::of(&p.arm).velocity(&th, &w);
     x.omega_m.dot(&(x.p_l * a.dm)) - a.bm * x.omega_m.norm_squared()
         + w.dot(&load.tau_ext)
         + v_tip.dot(&load.f_tip)

@@ -43,10 +43,7 @@ impl Dynamics {
             four_beta_over_vt,
             orifice,
             screen: Screen::new(&p.actuator, four_beta_over_vt, orifice, &arm),
-            reach: Reach {
-                l2: p.arm.l2,
-                l3: p.arm.l3,
-            },
+            reach: Reach::of(&p.arm),
         }
     }
 
@@ -78,11 +75,6 @@ impl Dynamics {
     /// θ̈m together with the arm terms it was computed from.
     fn acceleration_and_arm(&self, x: &PlantState) -> (Vector3<f64>, ArmDynamics) {
         self.acceleration_and_arm_at(x, &self.pose(x), None)
-    }
-
-    /// l2 and l3: the wrist centre's place (p_tip, v_tip and J).
-    pub fn reach(&self) -> &Reach {
-        &self.reach
     }
 
     /// The link angles' sines and cosines at `x` (for [`Dynamics::derivatives_near`]).

@@ -14,6 +14,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::arm::PoseTrig;
+use super::params::ArmParams;
 
 /// Loads from outside the arm, held over a step like the valve command.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -95,6 +96,14 @@ impl TipTrig {
 }
 
 impl Reach {
+    /// The reach of an arm's parameters.
+    pub fn of(arm: &ArmParams) -> Self {
+        Reach {
+            l2: arm.l2,
+            l3: arm.l3,
+        }
+    }
+
     /// p_tip at link angles `theta`, m.
     pub fn position(&self, theta: &Vector3<f64>) -> Vector3<f64> {
         self.position_at(&TipTrig::of(theta))
@@ -133,14 +142,5 @@ impl Reach {
     /// v_tip = J(θ) θ̇, m/s.
     pub fn velocity(&self, theta: &Vector3<f64>, omega: &Vector3<f64>) -> Vector3<f64> {
         self.jacobian(theta) * omega
-    }
-
-    /// p_tip and v_tip from the angles' sines and cosines and the link speeds.
-    pub fn position_and_velocity_at(
-        &self,
-        t: &TipTrig,
-        omega: &Vector3<f64>,
-    ) -> (Vector3<f64>, Vector3<f64>) {
-        (self.position_at(t), self.jacobian_at(t) * omega)
     }
 }

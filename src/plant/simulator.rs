@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::actuator::{open_side, pressure_margin, pressure_saturated, spool_displacement};
 use super::arm::PoseTrig;
-use super::dynamics::{equilibrium, link_torque, motor_acceleration, Dynamics};
+use super::dynamics::{equilibrium, Dynamics};
 use super::integrator::{integrate_controlled, integrate_from, ControlFailure, ErrorControl};
 use super::load::{ExternalLoad, Reach};
 use super::params::{JointLimits, PlantParams};
@@ -587,31 +587,18 @@ impl Plant {
 
     /// θ̈m and T from one evaluation, under the held load.
     pub fn alpha_m_and_tau(&self) -> (Vector3<f64>, Vector3<f64>) {
-        if self.load.is_none() {
-            return (
-                motor_acceleration(&self.params, &self.state),
-                link_torque(&self.params, &self.state),
-            );
-        }
         Dynamics::new(&self.params)
             .motor_acceleration_and_link_torque_under(&self.state, &self.load)
     }
 
     /// p_tip: the wrist centre in the base frame ([`super::load`]), m.
     pub fn tip_position(&self) -> Vector3<f64> {
-        self.reach().position(&self.theta())
+        Reach::of(&self.params.arm).position(&self.theta())
     }
 
     /// v_tip = J(θ) θ̇, m/s.
     pub fn tip_velocity(&self) -> Vector3<f64> {
-        self.reach().velocity(&self.theta(), &self.omega())
-    }
-
-    fn reach(&self) -> Reach {
-        Reach {
-            l2: self.params.arm.l2,
-            l3: self.params.arm.l3,
-        }
+        Reach::of(&self.params.arm).velocity(&self.theta(), &self.omega())
     }
 
     /// Per joint: link angle or speed outside `limits` (Table 1 by default).

@@ -11,7 +11,7 @@
 use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
 use crate::plant::{
-    equilibrium, substep_budget, Dynamics, ExternalLoad, JointLimits, Plant, PlantParams, PoseTrig,
+    equilibrium, substep_budget, ExternalLoad, JointLimits, Plant, PlantParams, PoseTrig,
     PreparedStep, StepControl,
 };
 use nalgebra::Vector3;
@@ -101,8 +101,7 @@ impl HydraulicManipulator {
 
     /// θ̈m and T of the current state under the held load, and publish them.
     fn republish(&mut self) {
-        let (alpha_m, tau) = Dynamics::new(&self.plant.params)
-            .motor_acceleration_and_link_torque_under(&self.plant.state, &self.plant.load);
+        let (alpha_m, tau) = self.plant.alpha_m_and_tau();
         self.publish(alpha_m, tau);
     }
 
@@ -278,8 +277,7 @@ impl FmuModel for HydraulicManipulator {
         // Everything held that follows from the state: the outputs, and the flags (the clamp's
         // with the command of the last step, which the plant holds).
         self.plant.load = self.load();
-        let (alpha_m, tau) = Dynamics::new(&self.plant.params)
-            .motor_acceleration_and_link_torque_under(&self.plant.state, &self.plant.load);
+        let (alpha_m, tau) = self.plant.alpha_m_and_tau();
         if !alpha_m.iter().chain(tau.iter()).all(|v| v.is_finite()) {
             return Err("the state's motor accelerations or link torques are not finite".into());
         }
