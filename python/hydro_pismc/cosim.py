@@ -141,6 +141,22 @@ def _changes(scenario: Scenario, h: float, units: dict[str, Fmu]) -> dict[int, l
     return changes
 
 
+def _result(scenario: Scenario, log_plant: np.ndarray, log_ctrl: np.ndarray, **more) -> Result:
+    """The run's Result from the logged blocks of `_exchange`'s plant outputs and controller
+    outputs (their column order), plus what the caller adds."""
+    return Result(
+        scenario=scenario,
+        t=np.arange(len(log_plant)) * scenario.h,
+        theta=log_plant[:, 9:12],
+        p_l=log_plant[:, 12:15],
+        u=log_ctrl[:, 0:3],
+        sigma=log_ctrl[:, 3:6],
+        theta_d=log_ctrl[:, 6:9],
+        error=log_ctrl[:, 9:12],
+        **more,
+    )
+
+
 def run(
     plant_fmu: str | Path,
     controller_fmu: str | Path,
@@ -206,19 +222,7 @@ def run(
                 _progress(k, n, started)
         wall = wallclock.perf_counter() - started
 
-    return Result(
-        scenario=scenario,
-        t=np.arange(n) * h,
-        theta=log_plant[:, 9:12],
-        p_l=log_plant[:, 12:15],
-        u=log_ctrl[:, 0:3],
-        sigma=log_ctrl[:, 3:6],
-        theta_d=log_ctrl[:, 6:9],
-        error=log_ctrl[:, 9:12],
-        u_max=u_max,
-        wall_time_s=wall,
-        fmu_time_s=fmu_time,
-    )
+    return _result(scenario, log_plant, log_ctrl, u_max=u_max, wall_time_s=wall, fmu_time_s=fmu_time)
 
 
 def _run_with_environment(
@@ -317,15 +321,10 @@ def _run_with_environment(
         wall = wallclock.perf_counter() - started
         env_names = to_plant + [x for x in env_out_names if x not in to_plant]
 
-    return Result(
-        scenario=scenario,
-        t=np.arange(n) * h,
-        theta=log_plant[:, 9:12],
-        p_l=log_plant[:, 12:15],
-        u=log_ctrl[:, 0:3],
-        sigma=log_ctrl[:, 3:6],
-        theta_d=log_ctrl[:, 6:9],
-        error=log_ctrl[:, 9:12],
+    return _result(
+        scenario,
+        log_plant,
+        log_ctrl,
         u_max=u_max,
         wall_time_s=wall,
         fmu_time_s=fmu_time,
