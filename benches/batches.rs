@@ -48,7 +48,7 @@ fn main() {
     let time = |k: usize| (k % RUN) as f64 * h;
     let state = ["theta_m", "omega_m", "alpha_m"];
 
-    let plant = initialized::<Plant>(&[("payload", 10.0)]);
+    let mut plant = initialized::<Plant>(&[("payload", 10.0)]);
     let mut p = copy(&plant);
     p.set_reals(&vrs::<Plant>(&["u"]), &[0.3, -0.2, 0.1])
         .unwrap();
@@ -72,7 +72,7 @@ fn main() {
             .unwrap();
     });
 
-    let controller = initialized::<Controller>(&[]);
+    let mut controller = initialized::<Controller>(&[]);
     let mut c = copy(&controller);
     let x = vrs::<Controller>(&state);
     c.set_reals(&x, &[0.01; 9]).unwrap();

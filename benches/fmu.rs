@@ -19,7 +19,7 @@ fn bench(c: &mut Criterion) {
     }
     let t = 10_000.0 * h;
 
-    let plant = copy(&warm.plant.0);
+    let mut plant = copy(&warm.plant.0);
     c.bench_function("HydraulicManipulator doStep (h = 1e-4)", |b| {
         b.iter_batched_ref(
             || copy(&plant),

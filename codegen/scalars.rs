@@ -31,8 +31,12 @@ pub struct Scalar {
     pub then: Option<&'static str>,
     /// For an initial unknown: the names it depends on (the direct ones included).
     pub dependencies: Option<Vec<String>>,
-    /// For an output: the inputs it depends on directly (empty: none).
+    /// For an output or a state derivative: the inputs it depends on directly (empty: none).
     pub direct: Vec<String>,
+    /// For an output or a state derivative: the continuous states it depends on.
+    pub states: Vec<String>,
+    /// For a state derivative: the name of the state it is the derivative of.
+    pub derivative_of: Option<String>,
 }
 
 impl Scalar {
@@ -146,11 +150,15 @@ fn push(
             names.dedup();
             names
         };
-        let direct = if keep_dependencies {
-            names(&v.direct)
+        let (direct, states) = if keep_dependencies {
+            (names(&v.direct), names(&v.states))
         } else {
-            Vec::new()
+            (Vec::new(), Vec::new())
         };
+        let derivative_of = v
+            .derivative_of
+            .filter(|_| keep_dependencies)
+            .map(|state| element_name(state, index));
         let dependencies = match (v.dependencies.unknown, keep_dependencies) {
             (false, _) => None,
             (true, false) => Some(Vec::new()),
@@ -168,10 +176,7 @@ fn push(
             Access::Field(p) | Access::Get(p) => format!("{prefix}.{p}"),
         };
         out.push(Scalar {
-            name: match index {
-                Some(i) => format!("{}[{}]", v.name, i + 1),
-                None => v.name.to_string(),
-            },
+            name: element_name(v.name, index),
             value_reference: first_vr + k as u32,
             ty: v.ty,
             causality: v.causality,
@@ -191,8 +196,39 @@ fn push(
             then,
             dependencies,
             direct,
+            states,
+            derivative_of,
         });
     }
+}
+
+/// The structured name of element `index` (0-based) of `name`: `x[2]`, and `der(x[2])` for a
+/// derivative declared as `der(x)` (FMI 2.0 §2.2.9).
+fn element_name(name: &str, index: Option<usize>) -> String {
+    let Some(i) = index else {
+        return name.to_string();
+    };
+    match name.strip_prefix("der(").and_then(|n| n.strip_suffix(')')) {
+        Some(inner) => format!("der({inner}[{}])", i + 1),
+        None => format!("{name}[{}]", i + 1),
+    }
+}
+
+/// The continuous states in the order of `ModelStructure/Derivatives` (the derivatives' order in
+/// ModelVariables), each with its derivative: (state, derivative) positions in `scalars`.
+pub fn states(scalars: &[Scalar]) -> Vec<(usize, usize)> {
+    scalars
+        .iter()
+        .enumerate()
+        .filter_map(|(d, s)| {
+            let state = s.derivative_of.as_ref()?;
+            let x = scalars
+                .iter()
+                .position(|t| &t.name == state)
+                .expect("derivatives were checked");
+            Some((x, d))
+        })
+        .collect()
 }
 
 /// The declared description, after the shared part's prefix; an enumeration's items follow
@@ -258,10 +294,31 @@ fn check(fmu: &Fmu, scalars: &[Scalar]) {
             s.name
         );
         assert!(
-            s.direct.is_empty() || s.causality == Causality::Output,
-            "{id}: {}: only an output depends directly on inputs",
+            s.direct.is_empty() || s.causality == Causality::Output || s.derivative_of.is_some(),
+            "{id}: {}: only an output or a state derivative depends directly on inputs",
             s.name
         );
+        if let Some(state) = &s.derivative_of {
+            assert!(
+                scalars.iter().any(|t| &t.name == state
+                    && matches!(t.ty, Type::Real)
+                    && t.variability == Variability::Continuous),
+                "{id}: {} is the derivative of {state}, which is not a continuous Real of this FMU",
+                s.name
+            );
+            assert!(
+                fmu.model_exchange.is_some(),
+                "{id}: {} is a state derivative but the FMU declares no Model Exchange",
+                s.name
+            );
+        }
+        for d in &s.states {
+            assert!(
+                scalars.iter().any(|t| t.derivative_of.as_ref() == Some(d)),
+                "{id}: {} depends on the state {d}, which is no variable's derivative_of",
+                s.name
+            );
+        }
         for d in &s.direct {
             assert!(
                 scalars

@@ -19,7 +19,17 @@ pub struct Package {
 const AUTHOR: &str = "hydro-pismc";
 const COPYRIGHT: &str = "Copyright 2026 hydro-pismc";
 
-/// The capabilities of the FMI layer, the same for every FMU on it.
+/// The capabilities of the FMI layer for Model Exchange (with `providesDirectionalDerivative`).
+const MODEL_EXCHANGE: &[(&str, &str)] = &[
+    ("needsExecutionTool", "false"),
+    ("completedIntegratorStepNotNeeded", "true"),
+    ("canBeInstantiatedOnlyOncePerProcess", "false"),
+    ("canNotUseMemoryManagementFunctions", "true"),
+    ("canGetAndSetFMUstate", "true"),
+    ("canSerializeFMUstate", "true"),
+];
+
+/// The capabilities of the FMI layer for Co-Simulation (with `providesDirectionalDerivative`).
 const CO_SIMULATION: &[(&str, &str)] = &[
     ("needsExecutionTool", "false"),
     ("canHandleVariableCommunicationStepSize", "true"),
@@ -30,7 +40,6 @@ const CO_SIMULATION: &[(&str, &str)] = &[
     ("canNotUseMemoryManagementFunctions", "true"),
     ("canGetAndSetFMUstate", "true"),
     ("canSerializeFMUstate", "true"),
-    ("providesDirectionalDerivative", "false"),
 ];
 
 /// The description and its GUID: the SHA-256 of the text written with `guid=""`, so any change
@@ -124,6 +133,11 @@ impl Xml {
 }
 
 fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid: &str) -> String {
+    let event_indicators = fmu
+        .model_exchange
+        .as_ref()
+        .map_or(0, |me| me.event_indicators)
+        .to_string();
     let mut x = Xml(Writer::new_with_indent(Vec::new(), b' ', 2));
     x.0.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .expect("write to Vec");
@@ -139,12 +153,24 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
             ("copyright", COPYRIGHT),
             ("license", package.license),
             ("variableNamingConvention", "structured"),
-            ("numberOfEventIndicators", "0"),
+            ("numberOfEventIndicators", &event_indicators),
         ],
     );
-    let mut cs = vec![("modelIdentifier", fmu.model_identifier)];
-    cs.extend_from_slice(CO_SIMULATION);
-    x.empty("CoSimulation", &cs);
+    let derivatives = if fmu.directional_derivatives {
+        "true"
+    } else {
+        "false"
+    };
+    let interface = |x: &mut Xml, tag: &str, capabilities: &[(&'static str, &'static str)]| {
+        let mut attrs = vec![("modelIdentifier", fmu.model_identifier)];
+        attrs.extend_from_slice(capabilities);
+        attrs.push(("providesDirectionalDerivative", derivatives));
+        x.empty(tag, &attrs);
+    };
+    if fmu.model_exchange.is_some() {
+        interface(&mut x, "ModelExchange", MODEL_EXCHANGE);
+    }
+    interface(&mut x, "CoSimulation", CO_SIMULATION);
 
     x.open("UnitDefinitions", &[]);
     for unit in units
@@ -182,6 +208,14 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
         ],
     );
 
+    // 1-based indices into ModelVariables, as the ModelStructure and `derivative` name variables.
+    let index_of = |name: &str| {
+        scalars
+            .iter()
+            .position(|s| s.name == name)
+            .map(|i| i + 1)
+            .expect("dependencies were checked")
+    };
     x.open("ModelVariables", &[]);
     for s in scalars {
         let vr = s.value_reference.to_string();
@@ -212,7 +246,9 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
             _ => (s.min.map(real), s.max.map(real)),
         };
         let mut attrs: Vec<(&str, &str)> = Vec::new();
+        let derivative = s.derivative_of.as_deref().map(|x| index_of(x).to_string());
         let optional = [
+            ("derivative", derivative.as_deref()),
             ("unit", s.unit),
             ("displayUnit", s.display_unit),
             ("min", min.as_deref()),
@@ -225,14 +261,6 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
     }
     x.close("ModelVariables");
 
-    // 1-based indices into ModelVariables, as the ModelStructure names variables.
-    let index_of = |name: &str| {
-        scalars
-            .iter()
-            .position(|s| s.name == name)
-            .map(|i| i + 1)
-            .expect("dependencies were checked")
-    };
     // An `Unknown`: the variable at 0-based position `i` and the names it depends on.
     let unknown = |x: &mut Xml, i: usize, names: &[String]| {
         let mut indices: Vec<usize> = names.iter().map(|d| index_of(d)).collect();
@@ -245,13 +273,24 @@ fn write(fmu: &Fmu, scalars: &[Scalar], units: &[Unit], package: &Package, guid:
         );
     };
     x.open("ModelStructure", &[]);
+    // Outputs and state derivatives depend on the inputs they take directly and on the states.
+    let knowns =
+        |s: &Scalar| -> Vec<String> { s.direct.iter().chain(&s.states).cloned().collect() };
     x.open("Outputs", &[]);
     for (i, s) in scalars.iter().enumerate() {
         if s.causality == Causality::Output {
-            unknown(&mut x, i, &s.direct);
+            unknown(&mut x, i, &knowns(s));
         }
     }
     x.close("Outputs");
+    let states = super::scalars::states(scalars);
+    if !states.is_empty() {
+        x.open("Derivatives", &[]);
+        for &(_, d) in &states {
+            unknown(&mut x, d, &knowns(&scalars[d]));
+        }
+        x.close("Derivatives");
+    }
     x.open("InitialUnknowns", &[]);
     for (i, s) in scalars.iter().enumerate() {
         if let Some(deps) = &s.dependencies {

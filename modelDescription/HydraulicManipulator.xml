@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicManipulator" guid="{3f8bb7b6-0dfb-a0ef-1bf9-588e8db95987}" description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state; alpha_m and tau also directly on the external load inputs tau_ext and f_tip (no direct feedthrough from u)." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicManipulator" guid="{d428c0a2-4bda-20a2-a46a-08e2567ad218}" description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state; alpha_m and tau also directly on the external load inputs tau_ext and f_tip (no direct feedthrough from u)." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="15">
+  <ModelExchange modelIdentifier="HydraulicManipulator" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="HydraulicManipulator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="V">
@@ -19,6 +20,10 @@
     <Unit name="Pa">
       <BaseUnit kg="1" m="-1" s="-2"/>
       <DisplayUnit name="bar" factor="1e-5"/>
+    </Unit>
+    <Unit name="Pa/s">
+      <BaseUnit kg="1" m="-1" s="-3"/>
+      <DisplayUnit name="bar/s" factor="1e-5"/>
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
@@ -118,22 +123,22 @@
       <Real unit="rad"/>
     </ScalarVariable>
     <ScalarVariable name="omega_m[1]" valueReference="14" causality="output" variability="continuous" description="Motor speed dtheta_m/dt (paper state X, 2nd entry), joint 1">
-      <Real unit="rad/s"/>
+      <Real derivative="10" unit="rad/s"/>
     </ScalarVariable>
     <ScalarVariable name="omega_m[2]" valueReference="15" causality="output" variability="continuous" description="Motor speed dtheta_m/dt (paper state X, 2nd entry), joint 2">
-      <Real unit="rad/s"/>
+      <Real derivative="11" unit="rad/s"/>
     </ScalarVariable>
     <ScalarVariable name="omega_m[3]" valueReference="16" causality="output" variability="continuous" description="Motor speed dtheta_m/dt (paper state X, 2nd entry), joint 3">
-      <Real unit="rad/s"/>
+      <Real derivative="12" unit="rad/s"/>
     </ScalarVariable>
     <ScalarVariable name="alpha_m[1]" valueReference="17" causality="output" variability="continuous" description="Motor acceleration d2theta_m/dt2 (paper state X, 3rd entry), joint 1">
-      <Real unit="rad/s2"/>
+      <Real derivative="13" unit="rad/s2"/>
     </ScalarVariable>
     <ScalarVariable name="alpha_m[2]" valueReference="18" causality="output" variability="continuous" description="Motor acceleration d2theta_m/dt2 (paper state X, 3rd entry), joint 2">
-      <Real unit="rad/s2"/>
+      <Real derivative="14" unit="rad/s2"/>
     </ScalarVariable>
     <ScalarVariable name="alpha_m[3]" valueReference="19" causality="output" variability="continuous" description="Motor acceleration d2theta_m/dt2 (paper state X, 3rd entry), joint 3">
-      <Real unit="rad/s2"/>
+      <Real derivative="15" unit="rad/s2"/>
     </ScalarVariable>
     <ScalarVariable name="theta[1]" valueReference="20" causality="output" variability="continuous" description="Link angle theta = ng theta_m (upright zero), joint 1">
       <Real unit="rad" displayUnit="deg"/>
@@ -188,6 +193,15 @@
     </ScalarVariable>
     <ScalarVariable name="v_tip[3]" valueReference="37" causality="output" variability="continuous" description="Wrist-centre velocity J(theta) dtheta/dt, base-frame component 3">
       <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p_L[1])" valueReference="38" causality="local" variability="continuous" description="Load-pressure rate dP_L/dt = (4 beta_e/Vt)(Kq xv - Dm omega_m - Kt P_L), joint 1">
+      <Real derivative="25" unit="Pa/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p_L[2])" valueReference="39" causality="local" variability="continuous" description="Load-pressure rate dP_L/dt = (4 beta_e/Vt)(Kq xv - Dm omega_m - Kt P_L), joint 2">
+      <Real derivative="26" unit="Pa/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(p_L[3])" valueReference="40" causality="local" variability="continuous" description="Load-pressure rate dP_L/dt = (4 beta_e/Vt)(Kq xv - Dm omega_m - Kt P_L), joint 3">
+      <Real derivative="27" unit="Pa/s"/>
     </ScalarVariable>
     <ScalarVariable name="payload" valueReference="100" causality="parameter" variability="tunable" initial="exact" description="Payload mp: end effector and load as a point mass at the wrist. Tunable: a grasp or release between steps keeps theta, omega, p_L and changes alpha_m and tau at once">
       <Real unit="kg" min="0.0" max="10.0" start="0.0"/>
@@ -312,74 +326,88 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="10" dependencies=""/>
-      <Unknown index="11" dependencies=""/>
-      <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies=""/>
-      <Unknown index="14" dependencies=""/>
-      <Unknown index="15" dependencies=""/>
-      <Unknown index="16" dependencies="4 7 8"/>
-      <Unknown index="17" dependencies="5 6 7 8 9"/>
-      <Unknown index="18" dependencies="5 6 7 8 9"/>
-      <Unknown index="19" dependencies=""/>
-      <Unknown index="20" dependencies=""/>
-      <Unknown index="21" dependencies=""/>
-      <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies=""/>
-      <Unknown index="24" dependencies=""/>
-      <Unknown index="25" dependencies=""/>
-      <Unknown index="26" dependencies=""/>
-      <Unknown index="27" dependencies=""/>
-      <Unknown index="28" dependencies="4 7 8"/>
-      <Unknown index="29" dependencies="5 6 7 8 9"/>
-      <Unknown index="30" dependencies="5 6 7 8 9"/>
-      <Unknown index="31" dependencies=""/>
-      <Unknown index="32" dependencies=""/>
-      <Unknown index="33" dependencies=""/>
-      <Unknown index="34" dependencies=""/>
-      <Unknown index="35" dependencies=""/>
-      <Unknown index="36" dependencies=""/>
-      <Unknown index="71" dependencies=""/>
-      <Unknown index="72" dependencies=""/>
-      <Unknown index="73" dependencies=""/>
-      <Unknown index="74" dependencies=""/>
-      <Unknown index="75" dependencies=""/>
-      <Unknown index="76" dependencies=""/>
+      <Unknown index="10" dependencies="10"/>
+      <Unknown index="11" dependencies="11"/>
+      <Unknown index="12" dependencies="12"/>
+      <Unknown index="13" dependencies="13"/>
+      <Unknown index="14" dependencies="14"/>
+      <Unknown index="15" dependencies="15"/>
+      <Unknown index="16" dependencies="4 7 8 10 11 12 13 14 15 25"/>
+      <Unknown index="17" dependencies="5 6 7 8 9 10 11 12 13 14 15 26 27"/>
+      <Unknown index="18" dependencies="5 6 7 8 9 10 11 12 13 14 15 26 27"/>
+      <Unknown index="19" dependencies="10"/>
+      <Unknown index="20" dependencies="11"/>
+      <Unknown index="21" dependencies="12"/>
+      <Unknown index="22" dependencies="13"/>
+      <Unknown index="23" dependencies="14"/>
+      <Unknown index="24" dependencies="15"/>
+      <Unknown index="25" dependencies="25"/>
+      <Unknown index="26" dependencies="26"/>
+      <Unknown index="27" dependencies="27"/>
+      <Unknown index="28" dependencies="4 7 8 10 11 12 13 14 15 25"/>
+      <Unknown index="29" dependencies="5 6 7 8 9 10 11 12 13 14 15 26 27"/>
+      <Unknown index="30" dependencies="5 6 7 8 9 10 11 12 13 14 15 26 27"/>
+      <Unknown index="31" dependencies="10 11 12"/>
+      <Unknown index="32" dependencies="10 11 12"/>
+      <Unknown index="33" dependencies="11 12"/>
+      <Unknown index="34" dependencies="10 11 12 13 14 15"/>
+      <Unknown index="35" dependencies="10 11 12 13 14 15"/>
+      <Unknown index="36" dependencies="11 12 14 15"/>
+      <Unknown index="74" dependencies="10 13"/>
+      <Unknown index="75" dependencies="11 14"/>
+      <Unknown index="76" dependencies="12 15"/>
+      <Unknown index="77" dependencies="25"/>
+      <Unknown index="78" dependencies="26"/>
+      <Unknown index="79" dependencies="27"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="13" dependencies="13"/>
+      <Unknown index="14" dependencies="14"/>
+      <Unknown index="15" dependencies="15"/>
+      <Unknown index="16" dependencies="4 7 8 10 11 12 13 14 15 25"/>
+      <Unknown index="17" dependencies="5 6 7 8 9 10 11 12 13 14 15 26 27"/>
+      <Unknown index="18" dependencies="5 6 7 8 9 10 11 12 13 14 15 26 27"/>
+      <Unknown index="37" dependencies="1 13 25"/>
+      <Unknown index="38" dependencies="2 14 26"/>
+      <Unknown index="39" dependencies="3 15 27"/>
+    </Derivatives>
     <InitialUnknowns>
-      <Unknown index="10" dependencies="38 63"/>
-      <Unknown index="11" dependencies="39 63"/>
-      <Unknown index="12" dependencies="40 63"/>
+      <Unknown index="10" dependencies="41 66"/>
+      <Unknown index="11" dependencies="42 66"/>
+      <Unknown index="12" dependencies="43 66"/>
       <Unknown index="13" dependencies=""/>
       <Unknown index="14" dependencies=""/>
       <Unknown index="15" dependencies=""/>
       <Unknown index="16" dependencies="4 7 8"/>
       <Unknown index="17" dependencies="5 6 7 8 9"/>
       <Unknown index="18" dependencies="5 6 7 8 9"/>
-      <Unknown index="19" dependencies="38"/>
-      <Unknown index="20" dependencies="39"/>
-      <Unknown index="21" dependencies="40"/>
+      <Unknown index="19" dependencies="41"/>
+      <Unknown index="20" dependencies="42"/>
+      <Unknown index="21" dependencies="43"/>
       <Unknown index="22" dependencies=""/>
       <Unknown index="23" dependencies=""/>
       <Unknown index="24" dependencies=""/>
-      <Unknown index="25" dependencies="38 58 61 62 63"/>
-      <Unknown index="26" dependencies="37 39 40 41 42 43 44 45 46 54 58 61 62 63"/>
-      <Unknown index="27" dependencies="37 39 40 42 44 46 54 58 61 62 63"/>
+      <Unknown index="25" dependencies="41 61 64 65 66"/>
+      <Unknown index="26" dependencies="40 42 43 44 45 46 47 48 49 57 61 64 65 66"/>
+      <Unknown index="27" dependencies="40 42 43 45 47 49 57 61 64 65 66"/>
       <Unknown index="28" dependencies="4 7 8"/>
-      <Unknown index="29" dependencies="5 6 7 8 9 37 39 40 41 42 43 44 45 46 54"/>
-      <Unknown index="30" dependencies="5 6 7 8 9 37 39 40 42 44 46 54"/>
-      <Unknown index="31" dependencies="38 39 40 43 44"/>
-      <Unknown index="32" dependencies="38 39 40 43 44"/>
-      <Unknown index="33" dependencies="39 40 43 44"/>
+      <Unknown index="29" dependencies="5 6 7 8 9 40 42 43 44 45 46 47 48 49 57"/>
+      <Unknown index="30" dependencies="5 6 7 8 9 40 42 43 45 47 49 57"/>
+      <Unknown index="31" dependencies="41 42 43 46 47"/>
+      <Unknown index="32" dependencies="41 42 43 46 47"/>
+      <Unknown index="33" dependencies="42 43 46 47"/>
       <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies=""/>
       <Unknown index="36" dependencies=""/>
-      <Unknown index="71" dependencies="38"/>
-      <Unknown index="72" dependencies="39"/>
-      <Unknown index="73" dependencies="40"/>
-      <Unknown index="74" dependencies="1 38 58 61 62 63 67"/>
-      <Unknown index="75" dependencies="2 37 39 40 41 42 43 44 45 46 54 58 61 62 63 67"/>
-      <Unknown index="76" dependencies="3 37 39 40 42 44 46 54 58 61 62 63 67"/>
+      <Unknown index="37" dependencies="1 41 58 59 60 61 64 65 66 67 68 69 70 71 72"/>
+      <Unknown index="38" dependencies="2 40 42 43 44 45 46 47 48 49 57 58 59 60 61 64 65 66 67 68 69 70 71 72"/>
+      <Unknown index="39" dependencies="3 40 42 43 45 47 49 57 58 59 60 61 64 65 66 67 68 69 70 71 72"/>
+      <Unknown index="74" dependencies="41"/>
+      <Unknown index="75" dependencies="42"/>
+      <Unknown index="76" dependencies="43"/>
+      <Unknown index="77" dependencies="1 41 61 64 65 66 70"/>
+      <Unknown index="78" dependencies="2 40 42 43 44 45 46 47 48 49 57 61 64 65 66 70"/>
+      <Unknown index="79" dependencies="3 40 42 43 45 47 49 57 61 64 65 66 70"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

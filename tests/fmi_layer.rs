@@ -149,7 +149,7 @@ fn a_pose_the_actuators_cannot_hold_is_refused_at_initialization() {
 
 #[test]
 fn an_unknown_reference_is_named_even_when_the_initial_values_cannot_be_computed() {
-    let i = initializing_an_unholdable_pose();
+    let mut i = initializing_an_unholdable_pose();
     let mut out = [0.0; 2];
     // The preview of the outputs fails (see above); a known reference reports that ...
     let err = i

@@ -131,12 +131,12 @@ fn a_forged_controller_design_is_re_derived_from_its_parameters() {
     let mut a = initialized::<C>();
     controller_steps(&mut a, 20);
     let blob = fingerprint(&a);
-    let read = |i: &Instance<C>, name: &str| {
+    let read = |i: &mut Instance<C>, name: &str| {
         let mut v = [0.0];
         i.get_reals(&[vr_of::<C>(name)], &mut v).unwrap();
         v[0]
     };
-    let (alpha, gamma1) = (read(&a, "alpha"), read(&a, "gamma_effective[1]"));
+    let (alpha, gamma1) = (read(&mut a, "alpha"), read(&mut a, "gamma_effective[1]"));
     // The certificate's α (part of the design) and the switching gain in use, forged.
     let mut forged = blob.clone();
     forge_f64(&mut forged, alpha, 0.5);
@@ -144,8 +144,11 @@ fn a_forged_controller_design_is_re_derived_from_its_parameters() {
     let mut b = Instance::<C>::new(Logger::silent());
     let restored = b.deserialize(&forged).unwrap();
     b.restore(&restored).unwrap();
-    assert_eq!(read(&b, "alpha").to_bits(), alpha.to_bits());
-    assert_eq!(read(&b, "gamma_effective[1]").to_bits(), gamma1.to_bits());
+    assert_eq!(read(&mut b, "alpha").to_bits(), alpha.to_bits());
+    assert_eq!(
+        read(&mut b, "gamma_effective[1]").to_bits(),
+        gamma1.to_bits()
+    );
     // Outputs after restore are what the instance had, and it goes on like the original.
     assert_eq!(fingerprint(&b), blob);
     assert_eq!(controller_steps(&mut a, 50), controller_steps(&mut b, 50));

@@ -181,7 +181,7 @@ fn initialized() -> Instance<HydraulicManipulator> {
     i
 }
 
-fn outputs(i: &Instance<HydraulicManipulator>, names: &[String]) -> Vec<f64> {
+fn outputs(i: &mut Instance<HydraulicManipulator>, names: &[String]) -> Vec<f64> {
     let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
     let mut out = vec![0.0; vrs.len()];
     i.get_reals(&vrs, &mut out).unwrap();
@@ -203,9 +203,9 @@ fn alpha_m_and_tau_follow_the_load_inputs_at_once_as_declared() {
     let declared = common::output_dependencies::<HydraulicManipulator>();
     for input in &inputs {
         let mut i = initialized();
-        let before = outputs(&i, &outs);
+        let before = outputs(&mut i, &outs);
         i.set_reals(&[vr(input)], &[37.0]).unwrap();
-        let after = outputs(&i, &outs);
+        let after = outputs(&mut i, &outs);
         for (k, name) in outs.iter().enumerate() {
             let changed = before[k] != after[k];
             let says = declared
@@ -232,7 +232,7 @@ fn alpha_m_and_tau_follow_the_load_inputs_at_once_as_declared() {
         .collect();
     let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
     i.set_reals(&vrs, &values).unwrap();
-    let got = outputs(&i, &outs[..6]);
+    let got = outputs(&mut i, &outs[..6]);
     let params = PlantParams {
         payload: 4.0,
         ..Default::default()

@@ -24,7 +24,7 @@
 //!   the registries, never dereferenced), scalars and pointers they ignore: they are safe
 //!   `extern "C"` functions.
 
-use super::instance::{Failure, Instance, Kind, Status};
+use super::instance::{EventInfo, Failure, Instance, Interface, Kind, Status};
 use super::logging::Logger;
 use super::model::FmuModel;
 use super::registry::{self, Freed, Refusal};
@@ -216,12 +216,21 @@ pub unsafe fn instantiate<M: FmuModel>(
         if instance_name.is_null() || name.is_empty() {
             return refuse("instanceName is NULL or empty".into());
         }
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return refuse(format!(
-                "fmuType {fmu_type} is not supported: {} is a Co-Simulation FMU only",
-                M::MODEL_IDENTIFIER
-            ));
-        }
+        let interface = match fmu_type {
+            t if t == fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+            t if t == fmi2Type_fmi2ModelExchange && M::MODEL_EXCHANGE => Interface::ModelExchange,
+            t if t == fmi2Type_fmi2ModelExchange => {
+                return refuse(format!(
+                    "fmuType fmi2ModelExchange is not supported: {} is a Co-Simulation FMU only",
+                    M::MODEL_IDENTIFIER
+                ))
+            }
+            other => {
+                return refuse(format!(
+                    "fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                ))
+            }
+        };
         // SAFETY: `guid` is NULL or a NUL-terminated string (this function's contract).
         match unsafe { string(guid) } {
             Some(g) if g == M::GUID => {}
@@ -238,7 +247,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             ));
         }
         let reporter = log.reporter();
-        match registry::insert(Instance::<M>::new(log), reporter) {
+        match registry::insert(Instance::<M>::of(interface, log), reporter) {
             Ok(token) => token as usize as fmi2Component,
             Err(e) => {
                 eprintln!("{}: fmi2Instantiate({name}): {e}", M::MODEL_IDENTIFIER);
@@ -299,7 +308,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
 }
 
 /// An [`Instance`] getter for one value type.
-pub type Getter<M, T> = fn(&Instance<M>, &[u32], &mut [T]) -> Result<(), Failure>;
+pub type Getter<M, T> = fn(&mut Instance<M>, &[u32], &mut [T]) -> Result<(), Failure>;
 /// An [`Instance`] setter for one value type.
 pub type Setter<M, T> = fn(&mut Instance<M>, &[u32], &[T]) -> Result<(), Failure>;
 
@@ -390,6 +399,151 @@ pub unsafe fn set_real<M: FmuModel>(
         // SAFETY: `value` is NULL or points to `n` Reals (the same).
         let values = unsafe { slice(value, n, "fmi2SetReal: value") }?;
         inst.set_reals(vrs, values)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// Model Exchange's array getters (states, derivatives, event indicators, nominals): the
+/// instance fills a buffer on the stack (these arrays are a few values long), copied out.
+///
+/// # Safety
+/// `values` NULL or pointing to room for `n` Reals (written, never read).
+pub unsafe fn get_array<M: FmuModel>(
+    c: fmi2Component,
+    function: &'static str,
+    values: *mut fmi2Real,
+    n: usize,
+    get: fn(&mut Instance<M>, &mut [f64]) -> Result<(), Failure>,
+) -> fmi2Status {
+    with_instance::<M>(c, function, |inst| {
+        // SAFETY: `values` is NULL or points to room for `n` Reals (this function's contract).
+        let out = unsafe { slice_mut(values, n, &format!("{function}: array")) }?;
+        let mut stack = [0.0; 64];
+        let mut heap;
+        let buffer: &mut [f64] = if n <= stack.len() {
+            &mut stack[..n]
+        } else {
+            heap = buffer(n, function)?;
+            heap.resize(n, 0.0);
+            &mut heap
+        };
+        get(inst, buffer)?;
+        for (o, &b) in out.iter_mut().zip(buffer.iter()) {
+            o.write(b);
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// The FMI 2.0 contract of fmi2SetContinuousStates: `x` NULL or pointing to `n` Reals.
+pub unsafe fn set_continuous_states<M: FmuModel>(
+    c: fmi2Component,
+    x: *const fmi2Real,
+    n: usize,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2SetContinuousStates", |inst| {
+        // SAFETY: `x` is NULL or points to `n` Reals (this function's contract).
+        let x = unsafe { slice(x, n, "fmi2SetContinuousStates: x") }?;
+        inst.set_continuous_states(x)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// The FMI 2.0 contract of fmi2NewDiscreteStates: `info` NULL or pointing to room for an
+/// `fmi2EventInfo` (written, never read).
+pub unsafe fn new_discrete_states<M: FmuModel>(
+    c: fmi2Component,
+    info: *mut fmi2EventInfo,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2NewDiscreteStates", |inst| {
+        if info.is_null() {
+            return Err("fmi2NewDiscreteStates: eventInfo is NULL".into());
+        }
+        let EventInfo {
+            new_discrete_states_needed,
+            terminate_simulation,
+            nominals_of_continuous_states_changed,
+            values_of_continuous_states_changed,
+            next_event_time,
+        } = inst.new_discrete_states()?;
+        let flag = |b: bool| fmi2Boolean::from(b);
+        let written = fmi2EventInfo {
+            newDiscreteStatesNeeded: flag(new_discrete_states_needed),
+            terminateSimulation: flag(terminate_simulation),
+            nominalsOfContinuousStatesChanged: flag(nominals_of_continuous_states_changed),
+            valuesOfContinuousStatesChanged: flag(values_of_continuous_states_changed),
+            nextEventTimeDefined: flag(next_event_time.is_some()),
+            nextEventTime: next_event_time.unwrap_or(0.0),
+        };
+        // SAFETY: `info` is non-NULL (checked above) and points to room for an
+        // `fmi2EventInfo` (this function's contract); `write` does not read the old contents.
+        unsafe { info.write(written) };
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// The FMI 2.0 contract of fmi2CompletedIntegratorStep: `enter_event_mode` and
+/// `terminate_simulation` NULL or pointing to room for an `fmi2Boolean` each (written only).
+pub unsafe fn completed_integrator_step<M: FmuModel>(
+    c: fmi2Component,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate_simulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    with_instance::<M>(c, "fmi2CompletedIntegratorStep", |inst| {
+        if enter_event_mode.is_null() || terminate_simulation.is_null() {
+            return Err(
+                "fmi2CompletedIntegratorStep: enterEventMode or terminateSimulation is NULL".into(),
+            );
+        }
+        let (enter, terminate) = inst.completed_integrator_step()?;
+        // SAFETY: non-NULL (checked above), room for an `fmi2Boolean` (this function's
+        // contract), and `write` does not read it.
+        unsafe { enter_event_mode.write(fmi2Boolean::from(enter)) };
+        // SAFETY: the same, for the second out-value.
+        unsafe { terminate_simulation.write(fmi2Boolean::from(terminate)) };
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// The FMI 2.0 contract of fmi2GetDirectionalDerivative: `unknowns` and `knowns` NULL or
+/// pointing to `n_unknown` and `n_known` value references, `seed` NULL or pointing to `n_known`
+/// Reals, `out` NULL or pointing to room for `n_unknown` Reals (overlapping none of them).
+pub unsafe fn directional_derivative<M: FmuModel>(
+    c: fmi2Component,
+    unknowns: *const fmi2ValueReference,
+    n_unknown: usize,
+    knowns: *const fmi2ValueReference,
+    n_known: usize,
+    seed: *const fmi2Real,
+    out: *mut fmi2Real,
+) -> fmi2Status {
+    const F: &str = "fmi2GetDirectionalDerivative";
+    with_instance::<M>(c, F, |inst| {
+        // SAFETY: `unknowns` is NULL or points to `n_unknown` references (this function's
+        // contract).
+        let unknowns = unsafe {
+            slice(
+                unknowns,
+                n_unknown,
+                "fmi2GetDirectionalDerivative: vUnknown_ref",
+            )
+        }?;
+        // SAFETY: `knowns` is NULL or points to `n_known` references (the same).
+        let knowns = unsafe { slice(knowns, n_known, "fmi2GetDirectionalDerivative: vKnown_ref") }?;
+        // SAFETY: `seed` is NULL or points to `n_known` Reals (the same).
+        let seed = unsafe { slice(seed, n_known, "fmi2GetDirectionalDerivative: dvKnown") }?;
+        // SAFETY: `out` is NULL or points to room for `n_unknown` Reals, apart from the inputs.
+        let out = unsafe { slice_mut(out, n_unknown, "fmi2GetDirectionalDerivative: dvUnknown") }?;
+        let mut result = buffer(n_unknown, F)?;
+        result.resize(n_unknown, 0.0);
+        inst.directional_derivative(unknowns, knowns, seed, &mut result)?;
+        for (o, r) in out.iter_mut().zip(result) {
+            o.write(r);
+        }
         Ok(Status::Ok)
     })
 }
@@ -638,7 +792,10 @@ pub unsafe fn status_query<M: FmuModel, T>(
     })
 }
 
-/// Expands to every FMI 2.0 common and co-simulation function for the model type `$model`.
+/// Expands to every FMI 2.0 function (common, Co-Simulation and Model Exchange) for the model
+/// type `$model`. A Co-Simulation-only model exports the Model Exchange functions too (one export
+/// list for every FMU): fmi2Instantiate refuses fmi2ModelExchange for it, so its instances never
+/// reach the states those functions need, and each refuses by the one state table.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
@@ -873,7 +1030,7 @@ macro_rules! export_fmu {
                 _v: *const fmi2String,
             ) -> fmi2Status {
                 // SAFETY: this function's contract is `strings`'s (the same FMI 2.0 one).
-                unsafe { abi::strings::<M>(c, "fmi2SetString", Call::Set, vr, n) }
+                unsafe { abi::strings::<M>(c, "fmi2SetString", Call::SetDiscrete, vr, n) }
             }
             /// # Safety
             /// The FMI 2.0 contract of fmi2GetFMUstate: `s` NULL or pointing to an `fmi2FMUstate`
@@ -938,23 +1095,150 @@ macro_rules! export_fmu {
                 // SAFETY: this function's contract is `deserialize`'s (the same FMI 2.0 one).
                 unsafe { abi::deserialize::<M>(c, bytes, size, s) }
             }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetDirectionalDerivative: `u`, `k` NULL or pointing
+            /// to `nu`, `nk` references, `dk` to `nk` Reals, `du` to room for `nu` Reals.
             #[no_mangle]
-            pub extern "C" fn fmi2GetDirectionalDerivative(
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: fmi2Component,
-                _u: *const fmi2ValueReference,
-                _nu: usize,
-                _k: *const fmi2ValueReference,
-                _nk: usize,
-                _dk: *const fmi2Real,
-                _du: *mut fmi2Real,
+                u: *const fmi2ValueReference,
+                nu: usize,
+                k: *const fmi2ValueReference,
+                nk: usize,
+                dk: *const fmi2Real,
+                du: *mut fmi2Real,
             ) -> fmi2Status {
-                abi::not_provided::<M>(
-                    c,
-                    "fmi2GetDirectionalDerivative",
-                    Call::GetDirectionalDerivative,
-                    $crate::fmi::Kind::Error,
-                    "providesDirectionalDerivative=\"false\"",
-                )
+                // SAFETY: this function's contract is `directional_derivative`'s (FMI 2.0's).
+                unsafe { abi::directional_derivative::<M>(c, u, nu, k, nk, dk, du) }
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+                abi::with_instance::<M>(c, "fmi2EnterEventMode", |i| {
+                    i.enter_event_mode().map(|()| abi::OK)
+                })
+            }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2NewDiscreteStates: `info` NULL or room for an
+            /// `fmi2EventInfo`.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: fmi2Component,
+                info: *mut fmi2EventInfo,
+            ) -> fmi2Status {
+                // SAFETY: this function's contract is `new_discrete_states`'s (FMI 2.0's).
+                unsafe { abi::new_discrete_states::<M>(c, info) }
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+                abi::with_instance::<M>(c, "fmi2EnterContinuousTimeMode", |i| {
+                    i.enter_continuous_time_mode().map(|()| abi::OK)
+                })
+            }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2CompletedIntegratorStep: `enter` and `terminate`
+            /// NULL or room for an `fmi2Boolean` each.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: fmi2Component,
+                _no_prior: fmi2Boolean,
+                enter: *mut fmi2Boolean,
+                terminate: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                // SAFETY: this function's contract is `completed_integrator_step`'s (FMI 2.0's).
+                unsafe { abi::completed_integrator_step::<M>(c, enter, terminate) }
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2SetTime(c: fmi2Component, t: fmi2Real) -> fmi2Status {
+                abi::with_instance::<M>(c, "fmi2SetTime", |i| i.set_time(t).map(|()| abi::OK))
+            }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2SetContinuousStates: `x` NULL or pointing to `n`
+            /// Reals.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: fmi2Component,
+                x: *const fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: this function's contract is `set_continuous_states`'s (FMI 2.0's).
+                unsafe { abi::set_continuous_states::<M>(c, x, n) }
+            }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetDerivatives: `dx` NULL or room for `n` Reals.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: fmi2Component,
+                dx: *mut fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: this function's contract is `get_array`'s (FMI 2.0's).
+                unsafe {
+                    abi::get_array::<M>(
+                        c,
+                        "fmi2GetDerivatives",
+                        dx,
+                        n,
+                        Instance::<M>::get_derivatives,
+                    )
+                }
+            }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetEventIndicators: `z` NULL or room for `n` Reals.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: fmi2Component,
+                z: *mut fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: this function's contract is `get_array`'s (FMI 2.0's).
+                unsafe {
+                    abi::get_array::<M>(
+                        c,
+                        "fmi2GetEventIndicators",
+                        z,
+                        n,
+                        Instance::<M>::get_event_indicators,
+                    )
+                }
+            }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetContinuousStates: `x` NULL or room for `n` Reals.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: fmi2Component,
+                x: *mut fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: this function's contract is `get_array`'s (FMI 2.0's).
+                unsafe {
+                    abi::get_array::<M>(
+                        c,
+                        "fmi2GetContinuousStates",
+                        x,
+                        n,
+                        Instance::<M>::get_continuous_states,
+                    )
+                }
+            }
+            /// # Safety
+            /// The FMI 2.0 contract of fmi2GetNominalsOfContinuousStates: `x` NULL or room for
+            /// `n` Reals.
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: fmi2Component,
+                x: *mut fmi2Real,
+                n: usize,
+            ) -> fmi2Status {
+                // SAFETY: this function's contract is `get_array`'s (FMI 2.0's).
+                unsafe {
+                    abi::get_array::<M>(
+                        c,
+                        "fmi2GetNominalsOfContinuousStates",
+                        x,
+                        n,
+                        Instance::<M>::get_nominals,
+                    )
+                }
             }
             #[no_mangle]
             pub extern "C" fn fmi2SetRealInputDerivatives(

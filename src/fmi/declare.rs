@@ -48,6 +48,18 @@ pub struct Fmu {
     pub default_experiment: (f64, f64, f64),
     /// Every variable, in the XML's order.
     pub variables: &'static [Part],
+    /// `Some`: Model Exchange too (one binary, one XML), with these event indicators.
+    pub model_exchange: Option<ModelExchange>,
+    /// fmi2GetDirectionalDerivative is provided (exact partial derivatives of the outputs and
+    /// state derivatives with respect to the states and inputs).
+    pub directional_derivatives: bool,
+}
+
+/// What an FMU that also offers Model Exchange declares beyond its variables (its continuous
+/// states are the variables some [`Var::derivative_of`] names).
+pub struct ModelExchange {
+    /// numberOfEventIndicators.
+    pub event_indicators: usize,
 }
 
 /// The descriptions of the log categories whose content depends on the model.
@@ -184,6 +196,12 @@ pub struct Var {
     /// The inputs an output depends on directly (`ModelStructure/Outputs`; direct feedthrough),
     /// also initial dependencies. `unknown` is unused here.
     pub direct: Dependencies,
+    /// The continuous states an output or a state derivative depends on (with `direct`, its
+    /// `dependencies` in `ModelStructure/Outputs` and `Derivatives`). `unknown` is unused here.
+    pub states: Dependencies,
+    /// The continuous state (same element index) this variable is the time derivative of
+    /// (`derivative` in the XML): that variable is then a continuous state of Model Exchange.
+    pub derivative_of: Option<&'static str>,
 }
 
 const fn var(name: &'static str, vr: u32, ty: Type) -> Var {
@@ -206,6 +224,8 @@ const fn var(name: &'static str, vr: u32, ty: Type) -> Var {
         then: None,
         dependencies: Dependencies::NONE,
         direct: Dependencies::NONE,
+        states: Dependencies::NONE,
+        derivative_of: None,
     }
 }
 
@@ -373,6 +393,35 @@ impl Var {
                 each: on,
                 ..self.direct
             },
+            ..self
+        }
+    }
+    /// An output or state derivative that depends on the continuous states `on` (every element,
+    /// `{i}` its own index).
+    pub const fn on_states(self, on: &'static [&'static str]) -> Var {
+        Var {
+            states: Dependencies {
+                all: on,
+                ..self.states
+            },
+            ..self
+        }
+    }
+    /// ... whose element `i` depends on the states `on[i]` too.
+    pub const fn on_states_each(self, on: &'static [&'static [&'static str]]) -> Var {
+        Var {
+            states: Dependencies {
+                each: on,
+                ..self.states
+            },
+            ..self
+        }
+    }
+    /// The time derivative of the variable `state` (element by element): `state` becomes a
+    /// continuous state.
+    pub const fn derivative_of(self, state: &'static str) -> Var {
+        Var {
+            derivative_of: Some(state),
             ..self
         }
     }

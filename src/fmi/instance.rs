@@ -47,8 +47,26 @@ impl<T> OutSlot<T> for MaybeUninit<T> {
 const TIME_ULPS: f64 = 64.0;
 const TIME_STEP_FRACTION: f64 = 1e-6;
 
+/// Which FMI 2.0 interface an instance was instantiated for (fmi2Instantiate's fmuType).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+/// What fmi2NewDiscreteStates reports (fmi2EventInfo).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: bool,
+    pub terminate_simulation: bool,
+    pub nominals_of_continuous_states_changed: bool,
+    pub values_of_continuous_states_changed: bool,
+    pub next_event_time: Option<f64>,
+}
+
 pub struct Instance<M: FmuModel> {
     pub log: Logger,
+    interface: Interface,
     state: FmiState,
     time: f64,
     start_time: f64,
@@ -61,6 +79,9 @@ pub struct Instance<M: FmuModel> {
     /// What exitInitializationMode would compute from the values set so far: built by the first
     /// fmi2GetXXX in initialization mode, dropped by anything that changes the model.
     preview: OnceCell<Result<M, String>>,
+    /// Model Exchange: the time, a continuous state or an input changed since the model last
+    /// brought its derived values up to date ([`FmuModel::refresh`], at the next read).
+    stale: bool,
 }
 
 /// The spacing of doubles at `t` (an ulp).
@@ -98,10 +119,17 @@ fn refused(function: &str, reason: String) -> Failure {
 }
 
 impl<M: FmuModel> Instance<M> {
-    /// A new instance with every variable at its XML start value.
+    /// A new Co-Simulation instance with every variable at its XML start value.
     pub fn new(log: Logger) -> Self {
+        Self::of(Interface::CoSimulation, log)
+    }
+
+    /// A new instance of `interface` (Model Exchange only for a model that declares it: the ABI
+    /// refuses the others at fmi2Instantiate).
+    pub fn of(interface: Interface, log: Logger) -> Self {
         Instance {
             log,
+            interface,
             state: FmiState::Instantiated,
             time: 0.0,
             start_time: 0.0,
@@ -110,7 +138,12 @@ impl<M: FmuModel> Instance<M> {
             states: States::default(),
             last_step: 0.0,
             preview: OnceCell::new(),
+            stale: false,
         }
+    }
+
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     pub fn state(&self) -> FmiState {
@@ -215,7 +248,10 @@ impl<M: FmuModel> Instance<M> {
         self.preview.take();
         self.model = model;
         self.time = self.start_time;
-        self.state = FmiState::StepComplete;
+        self.state = match self.interface {
+            Interface::CoSimulation => FmiState::StepComplete,
+            Interface::ModelExchange => FmiState::EventMode,
+        };
         Ok(())
     }
 
@@ -274,7 +310,7 @@ impl<M: FmuModel> Instance<M> {
     /// Refuses the call at the first unknown reference (the outputs are then undefined, as the
     /// standard has it for fmi2Error).
     fn get_values<T, S: OutSlot<T>>(
-        &self,
+        &mut self,
         value_type: ValueType,
         function: &str,
         vrs: &[u32],
@@ -282,6 +318,7 @@ impl<M: FmuModel> Instance<M> {
         get: impl Fn(&M, u32) -> Option<T>,
     ) -> Result<(), Failure> {
         self.require(Call::Get, function)?;
+        self.refresh();
         // In initialization mode the initial unknowns are what exitInitializationMode would
         // compute from the values set so far (FMI 2.0 §3.2.3): computed on a copy, once until
         // the next change.
@@ -307,11 +344,15 @@ impl<M: FmuModel> Instance<M> {
 
     /// Into `f64`s, or into the C caller's output array seen as `MaybeUninit<f64>` (the ABI's
     /// fmi2GetReal: the standard does not ask the caller to initialize it).
-    pub fn get_reals<S: OutSlot<f64>>(&self, vrs: &[u32], out: &mut [S]) -> Result<(), Failure> {
+    pub fn get_reals<S: OutSlot<f64>>(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [S],
+    ) -> Result<(), Failure> {
         self.get_values(ValueType::Real, "fmi2GetReal", vrs, out, real_of)
     }
 
-    pub fn get_integers(&self, vrs: &[u32], out: &mut [i32]) -> Result<(), Failure> {
+    pub fn get_integers(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), Failure> {
         self.get_values(
             ValueType::Integer,
             "fmi2GetInteger",
@@ -321,7 +362,7 @@ impl<M: FmuModel> Instance<M> {
         )
     }
 
-    pub fn get_booleans(&self, vrs: &[u32], out: &mut [bool]) -> Result<(), Failure> {
+    pub fn get_booleans(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), Failure> {
         self.get_values(
             ValueType::Boolean,
             "fmi2GetBoolean",
@@ -342,7 +383,11 @@ impl<M: FmuModel> Instance<M> {
         check: impl Fn(&M, u32, T) -> Result<(), String>,
         set: impl Fn(&mut M, u32, T),
     ) -> Result<(), Failure> {
-        self.require(Call::Set, function)?;
+        let call = match value_type {
+            ValueType::Real => Call::Set,
+            _ => Call::SetDiscrete,
+        };
+        self.require(call, function)?;
         for (&vr, &value) in vrs.iter().zip(values) {
             let var = self.lookup(value_type, vr, function)?;
             if !var.settable_in(self.state) {
@@ -361,6 +406,7 @@ impl<M: FmuModel> Instance<M> {
         }
         if !vrs.is_empty() {
             self.preview.take();
+            self.stale |= self.in_model_exchange_mode();
         }
         for (&vr, &value) in vrs.iter().zip(values) {
             set(&mut self.model, vr, value);
@@ -378,8 +424,8 @@ impl<M: FmuModel> Instance<M> {
             set_real_of,
         )?;
         // Outputs that depend directly on an input follow it now (a constant branch: no cost
-        // for a model without direct feedthrough).
-        if M::DIRECT_FEEDTHROUGH && !vrs.is_empty() {
+        // for a model without direct feedthrough); in Model Exchange at the next read.
+        if M::DIRECT_FEEDTHROUGH && !vrs.is_empty() && !self.in_model_exchange_mode() {
             self.model.inputs_changed();
         }
         Ok(())
@@ -457,6 +503,192 @@ impl<M: FmuModel> Instance<M> {
         failure
     }
 
+    // ---- Model Exchange (§3.2) ----
+
+    /// In EventMode or ContinuousTimeMode, where the host drives time and states.
+    #[inline]
+    fn in_model_exchange_mode(&self) -> bool {
+        matches!(
+            self.state,
+            FmiState::EventMode | FmiState::ContinuousTimeMode
+        )
+    }
+
+    /// Brings the model's derived values up to date after a change in Model Exchange (once per
+    /// change, however many reads follow).
+    #[inline]
+    fn refresh(&mut self) {
+        if self.stale {
+            self.model.refresh();
+            self.stale = false;
+        }
+    }
+
+    /// A count the caller passes against the model's: refused unless equal.
+    fn expect_count(function: &str, what: &str, n: usize, expected: usize) -> Result<(), Failure> {
+        if n == expected {
+            Ok(())
+        } else {
+            Err(Failure::error(format!(
+                "{function}: {what} = {n}, but {} has {expected}",
+                M::MODEL_IDENTIFIER
+            )))
+        }
+    }
+
+    pub fn set_time(&mut self, time: f64) -> Result<(), Failure> {
+        self.require(Call::SetTime, "fmi2SetTime")?;
+        if !time.is_finite() {
+            return Err(format!("fmi2SetTime: time = {time} is not finite").into());
+        }
+        self.time = time;
+        self.stale = true;
+        Ok(())
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), Failure> {
+        const F: &str = "fmi2SetContinuousStates";
+        self.require(Call::SetContinuousStates, F)?;
+        Self::expect_count(F, "nx", x.len(), M::STATE_REFERENCES.len())?;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(Failure::error(format!(
+                "{F}: x[{i}] = {} is not finite; the states are unchanged",
+                x[i]
+            )));
+        }
+        self.model.set_continuous_states(x);
+        self.stale = true;
+        Ok(())
+    }
+
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Result<(), Failure> {
+        const F: &str = "fmi2GetContinuousStates";
+        self.require(Call::GetContinuousStates, F)?;
+        Self::expect_count(F, "nx", x.len(), M::STATE_REFERENCES.len())?;
+        self.with_current(F, |m| m.continuous_states(x))
+    }
+
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), Failure> {
+        const F: &str = "fmi2GetDerivatives";
+        self.require(Call::GetDerivatives, F)?;
+        Self::expect_count(F, "nx", dx.len(), M::STATE_REFERENCES.len())?;
+        self.with_current(F, |m| m.derivatives(dx))?;
+        match dx.iter().position(|v| !v.is_finite()) {
+            // The host's solver may retry from a smaller step: not the instance's fault.
+            Some(i) => Err(Failure::discard(format!(
+                "{F}: the derivative {i} is {} at t = {} (the states the solver set are outside what the model can evaluate)",
+                dx[i], self.time
+            ))),
+            None => Ok(()),
+        }
+    }
+
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), Failure> {
+        const F: &str = "fmi2GetEventIndicators";
+        self.require(Call::GetEventIndicators, F)?;
+        Self::expect_count(F, "ni", z.len(), M::EVENT_INDICATORS)?;
+        self.with_current(F, |m| m.event_indicators(z))
+    }
+
+    pub fn get_nominals(&mut self, nominals: &mut [f64]) -> Result<(), Failure> {
+        const F: &str = "fmi2GetNominalsOfContinuousStates";
+        self.require(Call::GetNominalsOfContinuousStates, F)?;
+        Self::expect_count(F, "nx", nominals.len(), M::STATE_REFERENCES.len())?;
+        self.model.nominals(nominals);
+        Ok(())
+    }
+
+    /// Runs `read` on the model as it is now: refreshed in Model Exchange, the preview of the
+    /// initialization in initialization mode.
+    fn with_current(&mut self, function: &str, read: impl FnOnce(&M)) -> Result<(), Failure> {
+        self.refresh();
+        let model = if self.state == FmiState::InitializationMode {
+            self.preview
+                .get_or_init(|| self.initialized(&Logger::silent()))
+                .as_ref()
+                .map_err(|e| {
+                    format!("{function}: the initial values cannot be computed yet: {e}")
+                })?
+        } else {
+            &self.model
+        };
+        read(model);
+        Ok(())
+    }
+
+    pub fn enter_event_mode(&mut self) -> Result<(), Failure> {
+        self.require(Call::EnterEventMode, "fmi2EnterEventMode")?;
+        self.state = FmiState::EventMode;
+        Ok(())
+    }
+
+    pub fn new_discrete_states(&mut self) -> Result<EventInfo, Failure> {
+        self.require(Call::NewDiscreteStates, "fmi2NewDiscreteStates")?;
+        self.refresh();
+        Ok(self.model.update_discrete_states(self.time, &self.log))
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Result<(), Failure> {
+        self.require(Call::EnterContinuousTimeMode, "fmi2EnterContinuousTimeMode")?;
+        self.state = FmiState::ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// Returns (enterEventMode, terminateSimulation): this layer's models have no step events.
+    pub fn completed_integrator_step(&mut self) -> Result<(bool, bool), Failure> {
+        self.require(Call::CompletedIntegratorStep, "fmi2CompletedIntegratorStep")?;
+        Ok((false, false))
+    }
+
+    /// fmi2GetDirectionalDerivative: `d unknowns = J d knowns` at the current point (the
+    /// initialization's preview in initialization mode). Unknowns are outputs and state
+    /// derivatives, knowns inputs and continuous states, all Reals.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), Failure> {
+        const F: &str = "fmi2GetDirectionalDerivative";
+        self.require(Call::GetDirectionalDerivative, F)?;
+        if !M::DIRECTIONAL_DERIVATIVES {
+            return Err(format!(
+                "{F}: {} declares providesDirectionalDerivative=\"false\"",
+                M::MODEL_IDENTIFIER
+            )
+            .into());
+        }
+        for &vr in unknowns {
+            let var = self.lookup(ValueType::Real, vr, F)?;
+            if !(var.causality == Causality::Output || M::DERIVATIVE_REFERENCES.contains(&vr)) {
+                return Err(format!(
+                    "{F}: {} (vUnknown_ref {vr}) is neither an output nor a state derivative",
+                    var.name
+                )
+                .into());
+            }
+        }
+        for (&vr, &dv) in knowns.iter().zip(seed) {
+            let var = self.lookup(ValueType::Real, vr, F)?;
+            if !(var.causality == Causality::Input || M::STATE_REFERENCES.contains(&vr)) {
+                return Err(format!(
+                    "{F}: {} (vKnown_ref {vr}) is neither an input nor a continuous state",
+                    var.name
+                )
+                .into());
+            }
+            if !dv.is_finite() {
+                return Err(format!("{F}: the seed of {} is {dv}, not finite", var.name).into());
+            }
+        }
+        let mut result = Ok(());
+        self.with_current(F, |m| {
+            result = m.directional_derivative(unknowns, knowns, seed, out);
+        })?;
+        result.map_err(|e| Failure::error(format!("{F}: {e}")))
+    }
+
     pub fn snapshot(&self, function: &str) -> Result<Snapshot<M>, Failure> {
         self.require(Call::FmuState, function)?;
         Ok(Snapshot {
@@ -470,6 +702,8 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
         self.require(Call::FmuState, "fmi2SetFMUstate")?;
+        self.check_interface_of(snapshot, "fmi2SetFMUstate")?;
+        self.stale = self.interface == Interface::ModelExchange;
         self.preview.take();
         self.last_step = 0.0;
         self.state = snapshot.state;
@@ -485,12 +719,32 @@ impl<M: FmuModel> Instance<M> {
         self.require(Call::FmuState, "fmi2DeSerializeFMUstate")?;
         let mut snapshot =
             Snapshot::<M>::decode(bytes).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
+        self.check_interface_of(&snapshot, "fmi2DeSerializeFMUstate")?;
         validate_snapshot(&snapshot).map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
         snapshot
             .model
             .rederive()
             .map_err(|e| format!("fmi2DeSerializeFMUstate: {e}"))?;
         Ok(snapshot)
+    }
+
+    /// A state saved by an instance of the other interface (in StepComplete, or in EventMode) is
+    /// refused: this instance's state machine has no such state.
+    fn check_interface_of(&self, snapshot: &Snapshot<M>, function: &str) -> Result<(), Failure> {
+        let me = self.interface == Interface::ModelExchange;
+        match snapshot.state.model_exchange() {
+            Some(of_me) if of_me != me => Err(Failure::error(format!(
+                "{function}: the state was saved in {:?}, a state of {}; this instance is {:?}",
+                snapshot.state,
+                if of_me {
+                    "Model Exchange"
+                } else {
+                    "Co-Simulation"
+                },
+                self.interface
+            ))),
+            _ => Ok(()),
+        }
     }
 
     /// fmi2GetRealStatus(fmi2LastSuccessfulTime).

@@ -5,6 +5,7 @@
 //! implementation only moves values and does physics or control.
 
 use super::error::Failure;
+use super::instance::EventInfo;
 use super::logging::Logger;
 use super::variables::{ValueType, Variable};
 use serde::{de::DeserializeOwned, Serialize};
@@ -19,6 +20,17 @@ pub trait FmuVariables {
     /// Does an output depend directly on an input (ModelStructure/Outputs)? Then the layer calls
     /// [`FmuModel::inputs_changed`] after every fmi2SetReal.
     const DIRECT_FEEDTHROUGH: bool;
+    /// Model Exchange is offered too (the XML's `<ModelExchange>`; the model implements
+    /// [`ModelExchange`]).
+    const MODEL_EXCHANGE: bool;
+    /// numberOfEventIndicators.
+    const EVENT_INDICATORS: usize;
+    /// The continuous states' value references, in the state vector's order, and their
+    /// derivatives' (the order of `ModelStructure/Derivatives`).
+    const STATE_REFERENCES: &'static [u32];
+    const DERIVATIVE_REFERENCES: &'static [u32];
+    /// fmi2GetDirectionalDerivative is provided ([`FmuModel::directional_derivative`]).
+    const DIRECTIONAL_DERIVATIVES: bool;
 
     /// The variable of a (type, value reference).
     fn lookup(value_type: ValueType, vr: u32) -> Option<&'static Variable>;
@@ -83,6 +95,47 @@ pub trait FmuModel: FmuVariables + Clone + Send + Serialize + DeserializeOwned +
     /// left as it was before the call; a discard leaves the instance in stepFailed, an error
     /// in the error state.
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), Failure>;
+
+    // ---- Model Exchange: called only on a model whose declaration has `model_exchange` (the
+    // ABI refuses fmi2ModelExchange for the others), in the order of STATE_REFERENCES. The
+    // layer has checked the call order, the counts and that the states are finite.
+
+    /// The continuous states.
+    fn continuous_states(&self, _x: &mut [f64]) {}
+
+    /// Takes the continuous states the host's integrator set.
+    fn set_continuous_states(&mut self, _x: &[f64]) {}
+
+    /// After the time, a continuous state or an input changed in Model Exchange, before the next
+    /// read: bring the derived values (held outputs) up to date, once per change.
+    fn refresh(&mut self) {}
+
+    /// The state derivatives at the current (refreshed) point.
+    fn derivatives(&self, _dx: &mut [f64]) {}
+
+    /// The states' nominal magnitudes, for the solver's error control.
+    fn nominals(&self, _nominals: &mut [f64]) {}
+
+    /// The event indicators at the current point: an event is where one changes sign.
+    fn event_indicators(&self, _z: &mut [f64]) {}
+
+    /// fmi2NewDiscreteStates at `time`: update the discrete variables from the current point.
+    fn update_discrete_states(&mut self, _time: f64, _log: &Logger) -> EventInfo {
+        EventInfo::default()
+    }
+
+    /// `out = J seed`: the partial derivatives of the Real `unknowns` (outputs, state derivatives)
+    /// with respect to the Real `knowns` (inputs, continuous states), at the current point, times
+    /// the seed. Exact, not by finite differences. Called only when DIRECTIONAL_DERIVATIVES.
+    fn directional_derivative(
+        &self,
+        _unknowns: &[u32],
+        _knowns: &[u32],
+        _seed: &[f64],
+        _out: &mut [f64],
+    ) -> Result<(), String> {
+        Err("this model provides no directional derivatives".into())
+    }
 
     /// Whole-model consistency of a deserialized FMU state, beyond each variable's range.
     fn validate(&self) -> Result<(), String> {

@@ -1,5 +1,8 @@
-//! The FMI 2.0 Co-Simulation state machine (§4.2.4): which call each state allows, in one table.
-//! Every exported function asks [`allowed`] before it does anything.
+//! The FMI 2.0 state machines of Co-Simulation (§4.2.4) and Model Exchange (§3.2.3): which call
+//! each state allows, in one table. Every exported function asks [`allowed`] before it does
+//! anything. The two interfaces share the states before and after the run; in between a
+//! Co-Simulation instance is in StepComplete or StepFailed, a Model Exchange one in EventMode or
+//! ContinuousTimeMode, so one table serves both: an instance never reaches the other's states.
 
 use serde::{Deserialize, Serialize};
 
@@ -14,9 +17,26 @@ pub enum FmiState {
     /// Entered when a computation failed (the results can no longer be trusted). Argument and
     /// call-sequence errors do not enter it: they are refused before anything changes.
     Error,
+    /// Model Exchange: discrete states are updated (fmi2NewDiscreteStates), inputs and tunable
+    /// parameters may change.
+    EventMode,
+    /// Model Exchange: the host's integrator sets time and continuous states and reads
+    /// derivatives and event indicators; only continuous inputs may change.
+    ContinuousTimeMode,
 }
 
-/// Every instance-level function of the FMI 2.0 common and co-simulation API.
+impl FmiState {
+    /// A state only a Model Exchange instance enters (or only a Co-Simulation one: `Some(false)`).
+    pub fn model_exchange(self) -> Option<bool> {
+        match self {
+            FmiState::EventMode | FmiState::ContinuousTimeMode => Some(true),
+            FmiState::StepComplete | FmiState::StepFailed => Some(false),
+            _ => None,
+        }
+    }
+}
+
+/// Every instance-level function of the FMI 2.0 common, co-simulation and model-exchange API.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
     SetDebugLogging,
@@ -27,7 +47,11 @@ pub enum Call {
     Terminate,
     Reset,
     Get,
+    /// fmi2SetReal.
     Set,
+    /// fmi2SetInteger, fmi2SetBoolean, fmi2SetString: not in ContinuousTimeMode, where only
+    /// continuous (Real) inputs change.
+    SetDiscrete,
     FmuState,
     GetDirectionalDerivative,
     SetRealInputDerivatives,
@@ -35,10 +59,20 @@ pub enum Call {
     DoStep,
     CancelStep,
     GetStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetDerivatives,
+    GetNominalsOfContinuousStates,
 }
 
 impl Call {
-    pub const ALL: [Call; 16] = [
+    pub const ALL: [Call; 27] = [
         Call::SetDebugLogging,
         Call::FreeInstance,
         Call::SetupExperiment,
@@ -48,6 +82,7 @@ impl Call {
         Call::Reset,
         Call::Get,
         Call::Set,
+        Call::SetDiscrete,
         Call::FmuState,
         Call::GetDirectionalDerivative,
         Call::SetRealInputDerivatives,
@@ -55,19 +90,40 @@ impl Call {
         Call::DoStep,
         Call::CancelStep,
         Call::GetStatus,
+        Call::EnterEventMode,
+        Call::NewDiscreteStates,
+        Call::EnterContinuousTimeMode,
+        Call::CompletedIntegratorStep,
+        Call::SetTime,
+        Call::SetContinuousStates,
+        Call::GetEventIndicators,
+        Call::GetContinuousStates,
+        Call::GetDerivatives,
+        Call::GetNominalsOfContinuousStates,
     ];
 }
 
-/// The table. Rows follow the standard's §4.2.4 (and the Reference FMUs' masks).
+/// The table. Rows follow the standard's §4.2.4 and §3.2.3 (and the Reference FMUs' masks).
 pub fn allowed(call: Call, state: FmiState) -> bool {
     use FmiState::*;
     match call {
         Call::SetDebugLogging | Call::FreeInstance | Call::Reset | Call::FmuState => true,
         Call::SetupExperiment | Call::EnterInitializationMode => state == Instantiated,
         Call::ExitInitializationMode => state == InitializationMode,
-        Call::Terminate => matches!(state, StepComplete | StepFailed),
+        Call::Terminate => matches!(
+            state,
+            StepComplete | StepFailed | EventMode | ContinuousTimeMode
+        ),
         Call::Get | Call::GetDirectionalDerivative => state != Instantiated,
-        Call::Set | Call::SetRealInputDerivatives => {
+        Call::Set => matches!(
+            state,
+            Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode
+        ),
+        Call::SetDiscrete => matches!(
+            state,
+            Instantiated | InitializationMode | StepComplete | EventMode
+        ),
+        Call::SetRealInputDerivatives => {
             matches!(state, Instantiated | InitializationMode | StepComplete)
         }
         Call::GetRealOutputDerivatives => {
@@ -77,5 +133,17 @@ pub fn allowed(call: Call, state: FmiState) -> bool {
         // Only legal in StepInProgress, which a synchronous FMU never enters.
         Call::CancelStep => false,
         Call::GetStatus => matches!(state, StepComplete | StepFailed | Terminated),
+        Call::EnterEventMode | Call::SetTime => matches!(state, EventMode | ContinuousTimeMode),
+        Call::NewDiscreteStates | Call::EnterContinuousTimeMode => state == EventMode,
+        Call::CompletedIntegratorStep | Call::SetContinuousStates => state == ContinuousTimeMode,
+        Call::GetEventIndicators | Call::GetContinuousStates => matches!(
+            state,
+            InitializationMode | EventMode | ContinuousTimeMode | Terminated
+        ),
+        Call::GetDerivatives => matches!(state, EventMode | ContinuousTimeMode | Terminated),
+        Call::GetNominalsOfContinuousStates => matches!(
+            state,
+            Instantiated | EventMode | ContinuousTimeMode | Terminated
+        ),
     }
 }

@@ -64,7 +64,11 @@ impl Variable {
         let tunable_parameter = matches!(causality, Causality::Parameter)
             && matches!(variability, Variability::Tunable);
         if input || tunable_parameter {
-            mask |= state_bit(FmiState::StepComplete);
+            mask |= state_bit(FmiState::StepComplete) | state_bit(FmiState::EventMode);
+        }
+        // Between events only continuous inputs change (§3.2.3).
+        if input && matches!(variability, Variability::Continuous) {
+            mask |= state_bit(FmiState::ContinuousTimeMode);
         }
         mask
     }

@@ -34,6 +34,11 @@ pub const UNITS: &[Unit] = &[
         display: &[("bar", 1e-05)],
     },
     Unit {
+        name: "Pa/s",
+        base: &[("kg", 1), ("m", -1), ("s", -3)],
+        display: &[("bar/s", 1e-05)],
+    },
+    Unit {
         name: "N.m",
         base: &[("kg", 1), ("m", 2), ("s", -2)],
         display: &[],

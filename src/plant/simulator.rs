@@ -126,6 +126,11 @@ impl PreparedStep {
         }
     }
 
+    /// The right-hand side of these parameters.
+    pub fn dynamics(&self) -> &Dynamics {
+        &self.dynamics
+    }
+
     /// Whether these constants were prepared for `params` (bit for bit: a NaN parameter, which
     /// a step then refuses, equals itself here).
     #[cfg(debug_assertions)]

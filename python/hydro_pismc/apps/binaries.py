@@ -4,7 +4,7 @@ Mach-O: macholib), and the packager's checks on it.
     hydro-pismc binaries PATH...     # format, machine, exports, newest GLIBC version
 
 An FMI 2.0 binary for platform P must be P's format and machine, carry its modelDescription's
-GUID (binary and XML from the same build), export exactly the 34 FMI 2.0 functions, and, for
+GUID (binary and XML from the same build), export exactly the 44 FMI 2.0 functions, and, for
 linux64, need no glibc symbol version newer than GLIBC_2.17 (so it loads on RHEL/CentOS 7,
 Ubuntu 18.04, Debian 9 and everything newer).
 """
@@ -26,6 +26,10 @@ FMI2_FUNCTIONS = (
     "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
     "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
     "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    # Model Exchange: every FMU exports them (a Co-Simulation-only one refuses fmi2ModelExchange).
+    "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives",
+    "fmi2GetEventIndicators", "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
 )
 
 # The FMI 2.0 platforms this project can put in an FMU: (binary format, accepted machines, suffix).

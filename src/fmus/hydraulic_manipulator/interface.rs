@@ -2,7 +2,7 @@
 //! generates the modelDescription XML and the typed access from it; see [`crate::fmi::declare`]).
 //! Its inputs and outputs are [`PORTS`], shared with the pass-through plant.
 
-use crate::fmi::declare::{boolean, real, Fmu, Logs, Part, Shared, Var};
+use crate::fmi::declare::{boolean, real, Fmu, Logs, ModelExchange, Part, Shared, Var};
 use crate::fmus::plant_parameters::PHYSICAL;
 
 pub const INTERFACE: Fmu = Fmu {
@@ -16,6 +16,7 @@ pub const INTERFACE: Fmu = Fmu {
     default_experiment: (0.0, 4.0, 1e-4),
     variables: &[
         Part::Vars(PORTS),
+        Part::Vars(STATE_DERIVATIVES),
         Part::Vars(PARAMETERS),
         Part::Shared(Shared {
             vars: PHYSICAL,
@@ -27,6 +28,12 @@ pub const INTERFACE: Fmu = Fmu {
         Part::Vars(INTEGRATOR),
         Part::Vars(FLAGS),
     ],
+    // Per joint: the link angle against its two Table 1 limits, the speed against its two, and
+    // the valve's pressure margin Ps - sgn(xv) p_L (the flow clamp): see `event_indicators`.
+    model_exchange: Some(ModelExchange {
+        event_indicators: 15,
+    }),
+    directional_derivatives: false,
 };
 
 /// What the gravity torque on joint i at rest depends on: the links (and payload) beyond it, at
@@ -46,6 +53,17 @@ const LOAD: [&[&str]; 3] = [
     &["tau_ext[1]", "f_tip[1]", "f_tip[2]"],
     &["tau_ext[2]", "tau_ext[3]", "f_tip[1]", "f_tip[2]", "f_tip[3]"],
     &["tau_ext[2]", "tau_ext[3]", "f_tip[1]", "f_tip[2]", "f_tip[3]"],
+];
+
+/// What the motor acceleration of joint i depends on (its row of the Jacobian): the pose (theta_2,
+/// theta_3 through M, c, g; theta_1 too through J^T f_tip, and its own angle through the springs
+/// G, Gn), every speed (c), the load pressures the inertia couples (the waist alone; the shoulder
+/// and elbow together through M23).
+#[rustfmt::skip]
+const ACCELERATION: [&[&str]; 3] = [
+    &["theta_m[1]", "theta_m[2]", "theta_m[3]", "omega_m[1]", "omega_m[2]", "omega_m[3]", "p_L[1]"],
+    &["theta_m[1]", "theta_m[2]", "theta_m[3]", "omega_m[1]", "omega_m[2]", "omega_m[3]", "p_L[2]", "p_L[3]"],
+    &["theta_m[1]", "theta_m[2]", "theta_m[3]", "omega_m[1]", "omega_m[2]", "omega_m[3]", "p_L[2]", "p_L[3]"],
 ];
 
 /// The valve commands and the external load in; the state, the link torques and the wrist
@@ -74,18 +92,23 @@ pub const PORTS: &[Var] = &[
         .output()
         .unit("rad")
         .about("Motor angle theta_m (paper state X, 1st entry), joint {i}")
+        .on_states(&["theta_m[{i}]"])
         .depends(&["theta0[{i}]", "ng"]),
     real("omega_m", 14)
         .joints()
         .output()
         .unit("rad/s")
         .about("Motor speed dtheta_m/dt (paper state X, 2nd entry), joint {i}")
+        .derivative_of("theta_m")
+        .on_states(&["omega_m[{i}]"])
         .depends(&[]),
     real("alpha_m", 17)
         .joints()
         .output()
         .unit("rad/s2")
         .about("Motor acceleration d2theta_m/dt2 (paper state X, 3rd entry), joint {i}")
+        .derivative_of("omega_m")
+        .on_states_each(&ACCELERATION)
         .depends(&[])
         .direct_each(&LOAD),
     real("theta", 20)
@@ -94,6 +117,7 @@ pub const PORTS: &[Var] = &[
         .unit("rad")
         .display("deg")
         .about("Link angle theta = ng theta_m (upright zero), joint {i}")
+        .on_states(&["theta_m[{i}]"])
         .depends(&["theta0[{i}]"]),
     real("omega", 23)
         .joints()
@@ -101,6 +125,7 @@ pub const PORTS: &[Var] = &[
         .unit("rad/s")
         .display("deg/s")
         .about("Link speed, joint {i}")
+        .on_states(&["omega_m[{i}]"])
         .depends(&[]),
     real("p_L", 26)
         .joints()
@@ -108,6 +133,7 @@ pub const PORTS: &[Var] = &[
         .unit("Pa")
         .display("bar")
         .about("Load pressure P_L, joint {i}")
+        .on_states(&["p_L[{i}]"])
         .depends_each(&GRAVITY)
         .depends(&["theta0[{i}]", "Dm", "G", "Gn", "ng"]),
     real("tau", 29)
@@ -115,6 +141,7 @@ pub const PORTS: &[Var] = &[
         .output()
         .unit("N.m")
         .about("Link-side joint torque the actuator delivers, T = M(theta) theta'' + c + g - T_ext, joint {i}")
+        .on_states_each(&ACCELERATION)
         .depends_each(&GRAVITY)
         .direct_each(&LOAD),
     real("p_tip", 32)
@@ -123,6 +150,8 @@ pub const PORTS: &[Var] = &[
         .computed("tip_position()")
         .unit("m")
         .about("Wrist-centre position, base-frame component {i} (origin at the shoulder joint on the waist axis, z up)")
+        .on_states(&["theta_m[2]", "theta_m[3]"])
+        .on_states_each(&[&["theta_m[1]"], &["theta_m[1]"], &[]])
         .depends(&["theta0[2]", "theta0[3]", "l2", "l3"])
         .depends_each(&[&["theta0[1]"], &["theta0[1]"], &[]]),
     real("v_tip", 35)
@@ -131,8 +160,39 @@ pub const PORTS: &[Var] = &[
         .computed("tip_velocity()")
         .unit("m/s")
         .about("Wrist-centre velocity J(theta) dtheta/dt, base-frame component {i}")
+        .on_states(&["theta_m[2]", "theta_m[3]", "omega_m[2]", "omega_m[3]"])
+        .on_states_each(&[&["theta_m[1]", "omega_m[1]"], &["theta_m[1]", "omega_m[1]"], &[]])
         .depends(&[]),
 ];
+
+/// The load pressures' rates, the third state derivative (the other two are omega_m and
+/// alpha_m): computed when read.
+const STATE_DERIVATIVES: &[Var] = &[real("der(p_L)", 38)
+    .joints()
+    .computed("pressure_rate()")
+    .unit("Pa/s")
+    .about("Load-pressure rate dP_L/dt = (4 beta_e/Vt)(Kq xv - Dm omega_m - Kt P_L), joint {i}")
+    .derivative_of("p_L")
+    .on_states(&["omega_m[{i}]", "p_L[{i}]"])
+    .direct(&["u[{i}]"])
+    .depends_each(&GRAVITY)
+    .depends(&[
+        "u[{i}]",
+        "theta0[{i}]",
+        "Dm",
+        "G",
+        "Gn",
+        "ng",
+        "beta_e",
+        "Vt",
+        "Kt",
+        "Kv",
+        "Cd",
+        "w",
+        "rho",
+        "Ps",
+        "u_max",
+    ])];
 
 const PARAMETERS: &[Var] = &[
     real("payload", 100).parameter("plant.params.payload").tunable().then("payload_changed")
@@ -155,10 +215,12 @@ pub const FLAGS: &[Var] = &[
     boolean("limit_excursion", 401)
         .joints().output().discrete().reads("limit_excursion")
         .about("True while joint {i} is outside its Table 1 angle or speed limit (reported, never clamped)")
+        .on_states(&["theta_m[{i}]", "omega_m[{i}]"])
         .depends(&["theta0[{i}]"]),
     boolean("pressure_saturated", 404)
         .joints().output().discrete().reads("pressure_saturated")
         .about("True while joint {i}'s load pressure has reached the supply pressure in the flow direction (valve flow clamped to zero)")
+        .on_states(&["p_L[{i}]"])
         .depends_each(&GRAVITY)
         .depends(&["u[{i}]", "theta0[{i}]", "Dm", "G", "Gn", "ng", "Ps"]),
 ];

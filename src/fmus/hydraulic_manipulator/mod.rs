@@ -8,11 +8,13 @@
 //! θ, θ̇ and PL stay continuous, and the held θ̈m and T are recomputed at once for the new mass
 //! (the same PL now accelerates a different inertia against a different gravity load).
 
+use crate::fmi::instance::EventInfo;
 use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
+use crate::plant::actuator::{open_side, pressure_margin, spool_displacement};
 use crate::plant::{
-    equilibrium, substep_budget, ExternalLoad, JointLimits, Plant, PlantParams, PoseTrig,
-    PreparedStep, StepControl,
+    equilibrium, substep_budget, Dynamics, ExternalLoad, JointLimits, Plant, PlantParams,
+    PlantState, PoseTrig, PreparedStep, StepControl,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -89,6 +91,17 @@ impl HydraulicManipulator {
     /// v_tip of the current state: computed when read.
     fn tip_velocity(&self) -> [f64; 3] {
         self.plant.tip_velocity().into()
+    }
+
+    /// der(p_L): the load pressures' rates at the current state under the held command u,
+    /// computed when read.
+    fn pressure_rate(&self) -> [f64; 3] {
+        let (x, u) = (&self.plant.state, Vector3::from(self.io.u()));
+        match &self.prepared {
+            Some(prepared) => prepared.dynamics().pressure_rate(x, &u),
+            None => Dynamics::new(&self.plant.params).pressure_rate(x, &u),
+        }
+        .into()
     }
 
     /// The held load inputs.
@@ -271,6 +284,75 @@ impl FmuModel for HydraulicManipulator {
         self.publish(stepped.alpha_m, stepped.tau);
         self.report_edges(time + h, stepped.report.pressure_saturated, log);
         Ok(())
+    }
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.plant.state.to_vector().as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let mut v = nalgebra::SVector::<f64, 9>::zeros();
+        v.as_mut_slice().copy_from_slice(x);
+        self.plant.state = PlantState::from_vector(&v);
+    }
+
+    fn refresh(&mut self) {
+        // The held outputs of the state the solver set, under the inputs it set: θ̈m and T
+        // from one arm evaluation of the step's cached right-hand side.
+        self.plant.u = Vector3::from(self.io.u());
+        self.plant.load = self.load();
+        let (params, max_step, tolerance) = (&self.plant.params, self.max_step, self.tolerance);
+        let prepared = self
+            .prepared
+            .get_or_insert_with(|| prepare(params, max_step, tolerance));
+        let (dx, tau, pose) = prepared.dynamics().derivatives_link_torque_and_pose(
+            &self.plant.state,
+            &self.plant.u,
+            self.plant.load.active(),
+        );
+        self.pose = Some(pose);
+        self.publish(dx.omega_m, tau);
+    }
+
+    fn derivatives(&self, dx: &mut [f64]) {
+        let x = &self.plant.state;
+        dx[0..3].copy_from_slice(x.omega_m.as_slice());
+        dx[3..6].copy_from_slice(&self.io.alpha_m());
+        dx[6..9].copy_from_slice(&self.pressure_rate());
+    }
+
+    fn nominals(&self, nominals: &mut [f64]) {
+        // 1 rad and 1 rad/s at the link for θm and ωm, Ps for PL: p_L ~ 1e7 Pa and θm ~ 10 rad
+        // would otherwise share one absolute tolerance.
+        let [angle, speed, pressure] = StepControl::nominal(&self.plant.params);
+        for (i, n) in nominals.iter_mut().enumerate() {
+            *n = [angle, speed, pressure][i / 3];
+        }
+    }
+
+    fn event_indicators(&self, z: &mut [f64]) {
+        // Per joint i, in blocks of three: θ − θ_min, θ_max − θ, θ̇ + θ̇_max, θ̇_max − θ̇ (the
+        // Table 1 limits: limit_excursion is true while one is negative), and the valve's
+        // pressure margin Ps − sgn(xv) PL (pressure_saturated while it is ≤ 0).
+        let limits = &JointLimits::TABLE_1;
+        let (theta, omega) = (self.plant.theta(), self.plant.omega());
+        let a = &self.plant.params.actuator;
+        let u = self.io.u();
+        for i in 0..3 {
+            z[i] = theta[i] - limits.theta_min[i];
+            z[3 + i] = limits.theta_max[i] - theta[i];
+            z[6 + i] = omega[i] + limits.omega_max[i];
+            z[9 + i] = limits.omega_max[i] - omega[i];
+            let side = open_side(spool_displacement(a, u[i]));
+            z[12 + i] = pressure_margin(a.ps, side, self.plant.state.p_l[i]);
+        }
+    }
+
+    fn update_discrete_states(&mut self, time: f64, log: &Logger) -> EventInfo {
+        // The flags change here only, where the event indicators located their edges.
+        let saturated = self.plant.pressure_saturated();
+        self.report_edges(time, saturated, log);
+        EventInfo::default()
     }
 
     fn rederive(&mut self) -> Result<(), String> {

@@ -29,6 +29,8 @@ pub const PLANT: Fmu = Fmu {
             .about("Payload (accepted and ignored: the pass-through does no physics)")]),
         Part::Independent(plant::FLAGS),
     ],
+    model_exchange: None,
+    directional_derivatives: false,
 };
 
 pub const CONTROLLER: Fmu = Fmu {
@@ -52,4 +54,6 @@ pub const CONTROLLER: Fmu = Fmu {
                 .about("Valve command limit u_max (read by the master; unused)"),
         ]),
     ],
+    model_exchange: None,
+    directional_derivatives: false,
 };

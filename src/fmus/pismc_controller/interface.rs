@@ -27,6 +27,8 @@ pub const INTERFACE: Fmu = Fmu {
         }),
         Part::Vars(CALCULATED),
     ],
+    model_exchange: None,
+    directional_derivatives: false,
 };
 
 /// The control law (the `law` parameter).
