@@ -9,6 +9,9 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::params::ArmParams;
 
+mod partials;
+pub use partials::InverseDynamicsPartials;
+
 /// M(θ), c(θ, θ̇) and g(θ) evaluated together (one set of trig calls).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmDynamics {
@@ -307,11 +310,16 @@ pub fn gravity_hat(p: &ArmParams, payload: f64, theta: &Vector3<f64>) -> Matrix3
 
 /// ∂g/∂θ: the gravity stiffness (symmetric, since g is the gradient of the potential).
 pub fn gravity_jacobian(p: &ArmParams, payload: f64, theta: &Vector3<f64>) -> Matrix3<f64> {
-    let t = Trig::new(theta);
-    let k = ArmCoefficients::new(p, payload);
-    let j22 = -(k.g0a * t.c2 + k.g0b * t.c23);
-    let j23 = -k.g0b * t.c23;
-    Matrix3::new(0.0, 0.0, 0.0, 0.0, j22, j23, 0.0, j23, j23)
+    ArmCoefficients::new(p, payload).gravity_jacobian_from(&Trig::new(theta))
+}
+
+impl ArmCoefficients {
+    /// ∂g/∂θ from the pose's sines and cosines.
+    fn gravity_jacobian_from(&self, t: &Trig) -> Matrix3<f64> {
+        let j22 = -(self.g0a * t.c2 + self.g0b * t.c23);
+        let j23 = -self.g0b * t.c23;
+        Matrix3::new(0.0, 0.0, 0.0, 0.0, j22, j23, 0.0, j23, j23)
+    }
 }
 
 /// The Christoffel-symbol matrix C(θ, θ̇), C_kj = Σ_i Γ_kij θ̇_i with
@@ -326,6 +334,11 @@ pub fn christoffel(
     omega: &Vector3<f64>,
 ) -> Matrix3<f64> {
     let (_, d2, d3, hh) = ArmCoefficients::new(p, payload).mass_and_partials(&Trig::new(theta));
+    christoffel_from(d2, d3, hh, omega)
+}
+
+/// C(θ, θ̇) from the partials of M (d2, d3, hh as [`ArmCoefficients::mass_and_partials`] gives).
+fn christoffel_from(d2: f64, d3: f64, hh: f64, omega: &Vector3<f64>) -> Matrix3<f64> {
     let (w1, w2, w3) = (omega[0], omega[1], omega[2]);
     // Non-zero symbols: Γ112 = Γ121 = d2/2, Γ113 = Γ131 = d3/2, Γ211 = −d2/2,
     // Γ223 = Γ232 = Γ233 = −hh, Γ311 = −d3/2, Γ322 = hh.

@@ -26,6 +26,24 @@ pub fn solve_waist_decoupled(a: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64>
     )
 }
 
+/// A⁻¹ for the waist-decoupled A of [`solve_waist_decoupled`]: for a caller that applies it to
+/// many right-hand sides (the plant's Jacobian has twelve). Its zeros stay exact zeros.
+pub fn inverse_waist_decoupled(a: &Matrix3<f64>) -> Matrix3<f64> {
+    let (a22, a23, a32, a33) = (a[(1, 1)], a[(1, 2)], a[(2, 1)], a[(2, 2)]);
+    let inv_det = 1.0 / (a22 * a33 - a23 * a32);
+    Matrix3::new(
+        1.0 / a[(0, 0)],
+        0.0,
+        0.0,
+        0.0,
+        a33 * inv_det,
+        -a23 * inv_det,
+        0.0,
+        -a32 * inv_det,
+        a22 * inv_det,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -42,6 +60,14 @@ mod tests {
             "{x} vs {reference}"
         );
         assert!((a * x - b).norm() <= 1e-14 * b.norm());
+    }
+
+    #[test]
+    fn the_inverse_solves_like_the_solve() {
+        let a = Matrix3::new(3.0, 0.0, 0.0, 0.0, 2.0, 1.5, 0.0, 1.5, 1.25);
+        let b = Vector3::new(1.0, -2.0, 0.5);
+        let x = inverse_waist_decoupled(&a) * b;
+        assert!((x - solve_waist_decoupled(&a, &b)).norm() <= 1e-14 * x.norm());
     }
 
     #[test]

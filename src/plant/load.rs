@@ -139,6 +139,25 @@ impl Reach {
         )
     }
 
+    /// The Hessians ∂²p_i/∂θ∂θ of the tip's three coordinates (x, y, z) from the angles' sines and
+    /// cosines: with a force f held, Σ f_i H_i = ∂(Jᵀ f)/∂θ; with θ̇ held, row i of
+    /// ∂(J θ̇)/∂θ is (H_i θ̇)ᵀ.
+    pub fn hessian_at(&self, t: &TipTrig) -> [Matrix3<f64>; 3] {
+        let rp = self.l2 * t.s2 + self.l3 * t.s23;
+        // ∂rp/∂θ2 is the height z, ∂rp/∂θ3 = l3 c23; ∂z/∂θ2 = −rp, ∂z/∂θ3 = −l3 s23.
+        let z = self.l2 * t.c2 + self.l3 * t.c23;
+        let (rp3, z3) = (self.l3 * t.c23, -self.l3 * t.s23);
+        // x = rp c1 and y = rp s1 share the in-plane Hessian of rp: [[−rp, ·, ·], [·, −rp, z3],
+        // [·, z3, z3]] times c1 (x) or s1 (y), and the waist cross terms ∂rp/∂θk times −s1 or c1.
+        let planar = |c: f64, s: f64| {
+            let (h12, h13) = (-z * s, -rp3 * s);
+            let (h11, h22, h23) = (-rp * c, -rp * c, z3 * c);
+            Matrix3::new(h11, h12, h13, h12, h22, h23, h13, h23, h23)
+        };
+        let height = Matrix3::new(0.0, 0.0, 0.0, 0.0, -z, -rp3, 0.0, -rp3, -rp3);
+        [planar(t.c1, t.s1), planar(t.s1, -t.c1), height]
+    }
+
     /// v_tip = J(θ) θ̇, m/s.
     pub fn velocity(&self, theta: &Vector3<f64>, omega: &Vector3<f64>) -> Vector3<f64> {
         self.jacobian(theta) * omega
