@@ -4,6 +4,7 @@
 //! - [`arm`]: §2 rigid-link dynamics M, c, g (and Ĝ, ∂g/∂θ, the Christoffel C).
 //! - [`actuator`]: §3 valve, flow gain and the third-order per-joint form.
 //! - [`state`], [`dynamics`]: §4 the 9-state integrated plant.
+//! - [`jacobian`]: the exact partials of θ̈m, ṖL, T, p_tip, v_tip (state, command, load).
 //! - [`integrator`]: classical RK4 with equal sub-steps, and with an embedded error estimate.
 //! - [`stiffness`]: a bound on the plant's fastest rate against RK4's stability limit.
 //! - [`linalg`]: the small dense solves, on the stack.
@@ -14,6 +15,7 @@ pub mod actuator;
 pub mod arm;
 pub mod dynamics;
 pub mod integrator;
+pub mod jacobian;
 pub mod linalg;
 pub mod load;
 pub mod params;
@@ -32,6 +34,7 @@ pub use dynamics::{
     pressure_rate, Dynamics,
 };
 pub use integrator::{integrate, integrate_controlled, rk4_step, substep_count, ErrorControl};
+pub use jacobian::{in_nominal_coordinates, sparsity, PlantJacobian, PlantSparsity};
 pub use load::{ExternalLoad, Reach};
 pub use params::{ActuatorParams, ArmParams, JointLimits, PlantParams};
 pub use simulator::{
