@@ -1,10 +1,11 @@
 //! Plant hot paths: one right-hand-side evaluation (with and without its per-step constants
-//! prepared) and one 1e-4 s co-simulation step (one RK4 step = four evaluations).
+//! prepared), one 1e-4 s co-simulation step (one RK4 step = four evaluations) and the exact
+//! Jacobian of the right-hand side and outputs under a load.
 
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use hydro_pismc::plant::{derivatives, Dynamics, Plant, PlantParams};
+use hydro_pismc::plant::{derivatives, Dynamics, ExternalLoad, Plant, PlantJacobian, PlantParams};
 use nalgebra::Vector3;
 
 fn bench_plant(c: &mut Criterion) {
@@ -31,6 +32,21 @@ fn bench_plant(c: &mut Criterion) {
             let mut p = black_box(plant);
             p.step(1e-4, 1e-4).unwrap();
             p.state
+        })
+    });
+    // Every term of the Jacobian non-zero: a tip force and external torques too.
+    let load = ExternalLoad {
+        tau_ext: Vector3::new(5.0, -10.0, 3.0),
+        f_tip: Vector3::new(20.0, -15.0, -40.0),
+    };
+    c.bench_function("PlantJacobian::at (loaded)", |b| {
+        b.iter(|| {
+            PlantJacobian::at(
+                black_box(&params),
+                black_box(&state),
+                black_box(&u),
+                black_box(&load),
+            )
         })
     });
 }
