@@ -182,8 +182,10 @@ fn every_entry_matches_finite_differences_at_random_states() {
                 if err > worst.0 {
                     worst = (err, format!("point {n}, row {i}, column {j}"));
                 }
+                // 1e-9: a thousand times inside the 1e-6 asked for (the differences reach ~1e-11),
+                // so a missing term of a part in 1e-9 of its scale would show.
                 assert!(
-                    err <= 1e-6,
+                    err <= 1e-9,
                     "point {n} row {i} col {j}: exact {} vs FD {} (relative {err:.2e})",
                     jac[(i, j)],
                     fd[i]

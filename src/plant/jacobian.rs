@@ -4,10 +4,12 @@
 //! fmi2GetDirectionalDerivative and a Model Exchange importer's Newton iterations need.
 //!
 //! The torque balance (Jm I + ng² M(θ)) α = r with r = Dm PL − Bm ωm − G θm − Gn θm³
-//! − ng (c(θ, θ̇) + g(θ)) + ng T_ext(θ) (θ = ng θm, θ̇ = ng ωm, T_ext = τ_ext + Jᵀ f_tip) differentiates
-//! to (Jm I + ng² M) ∂α = ∂r − ng² (∂M/∂θ) θ̈ ∂θ, which groups as ∂r − ng² ∂τ_id with the inverse
-//! dynamics τ_id = M θ̈ + c + g − T_ext held at θ̈ = ng α ([`crate::plant::arm::InverseDynamicsPartials`],
-//! [`Reach::hessian_at`]). The link torque T = M θ̈ + c + g − T_ext then has ∂T = ∂τ_id + ng M ∂α.
+//! − ng (c(θ, θ̇) + g(θ)) + ng T_ext(θ) (θ = ng θm, θ̇ = ng ωm, T_ext = τ_ext + Jᵀ f_tip)
+//! differentiates to (Jm I + ng² M) ∂α = ∂r − ng (∂M/∂θ · θ̈) ∂θ. Its pose and speed terms group
+//! into the inverse dynamics τ_id = M θ̈ + c + g − T_ext held at θ̈ = ng α
+//! ([`crate::plant::arm::InverseDynamicsPartials`], [`Reach::hessian_at`]): (Jm I + ng² M) ∂α/∂θm = −diag(G + 3 Gn θm²) − ng² ∂τ_id/∂θ and
+//! (Jm I + ng² M) ∂α/∂ωm = −Bm I − ng² ∂c/∂θ̇. The link torque T = τ_id then has
+//! ∂T = ∂τ_id + ng M ∂α.
 //!
 //! ṖL = (4βe/Vt)(Kq xv − Dm ωm − Kt PL) is piecewise smooth; at its kinks this module takes:
 //! - |u| = u_max exactly: ∂xv/∂u = Kv (the linear branch [`spool_displacement`] takes there; the
@@ -91,7 +93,7 @@ impl PlantJacobian {
         Self::of(&Dynamics::new(params), &Reach::of(&params.arm), x, u, load)
     }
 
-    /// [`PlantJacobian::at`] with the right-hand side's constants prepared (`reach` of the same arm).
+    /// [`PlantJacobian::at`] with the right-hand side's constants prepared (`reach`: same arm).
     pub fn of(
         dynamics: &Dynamics,
         reach: &Reach,
@@ -149,7 +151,7 @@ impl PlantJacobian {
         }
     }
 
-    /// A = ∂f/∂x (9×9) of f = (ωm, α, ṖL) at x = (θm, ωm, PL), in [`PlantState::to_vector`]'s order.
+    /// A = ∂f/∂x (9×9) of f = (ωm, α, ṖL), x = (θm, ωm, PL) in [`PlantState::to_vector`]'s order.
     pub fn state_matrix(&self) -> SMatrix<f64, 9, 9> {
         let mut a = SMatrix::<f64, 9, 9>::zeros();
         a.fixed_view_mut::<3, 3>(0, OMEGA_M)

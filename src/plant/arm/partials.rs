@@ -23,7 +23,7 @@ pub struct InverseDynamicsPartials {
 }
 
 impl ArmCoefficients {
-    /// The partials of M θ̈ + c + g at the pose `pose`, link speeds `omega` and accelerations `acc`.
+    /// The partials of M θ̈ + c + g at the pose `pose`, link speeds `omega`, accelerations `acc`.
     pub fn inverse_dynamics_partials(
         &self,
         pose: &PoseTrig,
