@@ -108,6 +108,7 @@ pub fn model_code(fmu: &Fmu, scalars: &[Scalar], guid: &str) -> String {
     let io = io_block(scalars);
     let access = access_impl(scalars);
     let description_file = format!("/{id}.xml");
+    let references = reference_constants(scalars);
     let feedthrough = scalars
         .iter()
         .any(|s| s.causality == Causality::Output && !s.direct.is_empty());
@@ -154,6 +155,12 @@ pub fn model_code(fmu: &Fmu, scalars: &[Scalar], guid: &str) -> String {
             }
 
             #io
+
+            /// The value references of each variable (an array's in element order), by name: the
+            /// typed way for the model's code to name a variable.
+            pub mod refs {
+                #references
+            }
         }
 
         // Generated: one arm per variable, whatever the count (a single-arm match included).
@@ -195,6 +202,38 @@ pub fn model_code(fmu: &Fmu, scalars: &[Scalar], guid: &str) -> String {
         }
     };
     format(file)
+}
+
+/// `pub const THETA_M: [u32; 3] = [11, 12, 13];` for every variable (`DER_P_L` for `der(p_L)`).
+fn reference_constants(scalars: &[Scalar]) -> TokenStream {
+    let mut bases: Vec<(&str, Vec<u32>, bool)> = Vec::new();
+    for s in scalars {
+        match bases.iter_mut().find(|b| b.0 == s.base) {
+            Some(b) => b.1.push(s.value_reference),
+            None => bases.push((s.base, vec![s.value_reference], s.index.is_some())),
+        }
+    }
+    let items = bases.iter().map(|(base, vrs, array)| {
+        let name: String = base
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_uppercase()
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        let name = ident(name.trim_matches('_').replace("__", "_").as_str());
+        let n = vrs.len();
+        if *array {
+            quote!(pub const #name: [u32; #n] = [#(#vrs),*];)
+        } else {
+            let vr = vrs[0];
+            quote!(pub const #name: u32 = #vr;)
+        }
+    });
+    quote!(#(#items)*)
 }
 
 fn format(tokens: TokenStream) -> String {

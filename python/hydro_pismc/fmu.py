@@ -23,7 +23,7 @@ from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 
 import fmpy
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.fmi2 import FMU2Model, FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
 from . import model_description as mdx
 
@@ -59,7 +59,8 @@ def extract(fmu_path: str | Path, into: str | Path | None = None) -> Path:
 
 
 class Fmu:
-    """One instance of a Co-Simulation FMU, addressed by variable name.
+    """One instance of a Co-Simulation FMU (or, with ``model_exchange=True``, a Model Exchange
+    one: ``hydro_pismc.model_exchange`` integrates it), addressed by variable name.
 
     ``fmu`` is an .fmu file (extracted into a private temporary directory, removed on close) or
     an already extracted directory (shared: several instances then load the same binary).
@@ -82,8 +83,10 @@ class Fmu:
         format_messages: bool = True,
         guid: str | None = None,
         fmi_call_logger: Callable[[str], None] | None = None,
+        model_exchange: bool = False,
     ) -> None:
         fmu = Path(fmu)
+        self.model_exchange = model_exchange
         self._tempdir: Path | None = None
         if fmu.is_dir():
             self.directory = fmu
@@ -96,7 +99,7 @@ class Fmu:
         self.instance_name = instance_name
         self.time = float(self.md.default_experiment.get("startTime", 0.0))
         self._closed = False
-        self.slave = FMU2Slave(
+        self.slave = (FMU2Model if model_exchange else FMU2Slave)(
             guid=self.md.guid if guid is None else guid,
             unzipDirectory=str(self.directory),
             modelIdentifier=self.md.model_identifier,
@@ -200,14 +203,23 @@ class Fmu:
         *,
         start_time: float = 0.0,
         stop_time: float | None = None,
+        tolerance: float | None = None,
     ) -> None:
         """setupExperiment, the start values (set in Instantiated), enter and exit initialization."""
-        self.slave.setupExperiment(startTime=start_time, stopTime=stop_time)
+        self.slave.setupExperiment(tolerance=tolerance, startTime=start_time, stopTime=stop_time)
         if start_values:
             self.set(start_values)
         self.slave.enterInitializationMode()
         self.slave.exitInitializationMode()
         self.time = start_time
+        if self.model_exchange:
+            self.event_iteration()
+            self.slave.enterContinuousTimeMode()
+
+    def event_iteration(self) -> None:
+        """Model Exchange, in event mode: fmi2NewDiscreteStates until the FMU needs no more."""
+        while self.slave.newDiscreteStates()[0]:
+            pass
 
     def step(self, h: float, t: float | None = None) -> None:
         """One doStep from ``t`` (default: the time this wrapper tracks) over ``h``."""

@@ -31,6 +31,8 @@ class Variable:
     start: str | None
     min: str | None
     max: str | None
+    #: For a state derivative: the ModelVariables index of its state (the `derivative` attribute).
+    derivative: int | None = None
 
     @property
     def api_type(self) -> str:
@@ -61,6 +63,11 @@ class ModelDescription:
     variables: list[Variable]
     outputs: list[Unknown]
     initial_unknowns: list[Unknown]
+    #: <ModelExchange>'s attributes (None: Co-Simulation only).
+    model_exchange: dict[str, str] | None = None
+    #: ModelStructure/Derivatives, in the continuous-state vector's order.
+    derivatives: list[Unknown] = field(default_factory=list)
+    number_of_event_indicators: int = 0
     by_name: dict[str, Variable] = field(init=False)
 
     def __post_init__(self) -> None:
@@ -71,6 +78,14 @@ class ModelDescription:
             return self.by_name[name]
         except KeyError:
             raise KeyError(f"{self.model_identifier} has no variable {name!r}") from None
+
+    @property
+    def number_of_continuous_states(self) -> int:
+        return len(self.derivatives)
+
+    def states(self) -> list[Variable]:
+        """The continuous states, in the state vector's order (each derivative's `derivative`)."""
+        return [self.by_index(self.by_index(d.index).derivative) for d in self.derivatives]
 
     def by_index(self, index: int) -> Variable:
         return self.variables[index - 1]
@@ -131,6 +146,7 @@ def parse(source: str | Path | bytes) -> ModelDescription:
                 start=t.get("start"),
                 min=t.get("min"),
                 max=t.get("max"),
+                derivative=int(t.get("derivative")) if t.get("derivative") else None,
             )
         )
 
@@ -156,4 +172,7 @@ def parse(source: str | Path | bytes) -> ModelDescription:
         variables=variables,
         outputs=unknowns("Outputs"),
         initial_unknowns=unknowns("InitialUnknowns"),
+        model_exchange=dict(me.attrib) if (me := root.find("ModelExchange")) is not None else None,
+        derivatives=unknowns("Derivatives"),
+        number_of_event_indicators=int(root.get("numberOfEventIndicators", "0")),
     )

@@ -20,8 +20,8 @@ pub trait FmuVariables {
     /// Does an output depend directly on an input (ModelStructure/Outputs)? Then the layer calls
     /// [`FmuModel::inputs_changed`] after every fmi2SetReal.
     const DIRECT_FEEDTHROUGH: bool;
-    /// Model Exchange is offered too (the XML's `<ModelExchange>`; the model implements
-    /// [`ModelExchange`]).
+    /// Model Exchange is offered too (the XML's `<ModelExchange>`; the model implements the
+    /// Model Exchange methods of [`FmuModel`]).
     const MODEL_EXCHANGE: bool;
     /// numberOfEventIndicators.
     const EVENT_INDICATORS: usize;

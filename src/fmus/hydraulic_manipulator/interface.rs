@@ -33,7 +33,7 @@ pub const INTERFACE: Fmu = Fmu {
     model_exchange: Some(ModelExchange {
         event_indicators: 15,
     }),
-    directional_derivatives: false,
+    directional_derivatives: true,
 };
 
 /// What the gravity torque on joint i at rest depends on: the links (and payload) beyond it, at

@@ -20,6 +20,7 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 pub mod interface;
+mod partials;
 
 // `vars` (the variable table, `Io`, `Outputs`) and `impl FmuVariables`, from `interface.rs`.
 include!(concat!(env!("OUT_DIR"), "/HydraulicManipulator.rs"));
@@ -353,6 +354,16 @@ impl FmuModel for HydraulicManipulator {
         let saturated = self.plant.pressure_saturated();
         self.report_edges(time, saturated, log);
         EventInfo::default()
+    }
+
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        self.directional(unknowns, knowns, seed, out)
     }
 
     fn rederive(&mut self) -> Result<(), String> {
