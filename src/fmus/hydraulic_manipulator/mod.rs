@@ -58,6 +58,10 @@ pub struct HydraulicManipulator {
     /// the next step may start from the held θ̈m only under the same load.
     #[serde(skip)]
     published_load: Option<ExternalLoad>,
+    /// Model Exchange: each event indicator's relation z ≤ 0 at the last event (`None`: from
+    /// the state), so that an edge located at z = 0 flips exactly the relation that crossed.
+    #[serde(skip)]
+    relations: Option<[bool; 15]>,
 }
 
 /// The step's constants for these parameters, max_step and tolerance.
@@ -135,8 +139,13 @@ impl HydraulicManipulator {
     /// Updates the limit and clamp flags from the plant after a step and logs where they change
     /// (once per excursion).
     fn report_edges(&mut self, time: f64, saturated: [bool; 3], log: &Logger) {
+        let excursion = self.plant.excursion(&JointLimits::TABLE_1);
+        self.report_flags(time, excursion, saturated, log);
+    }
+
+    /// Takes the new flags and logs where they change (once per excursion).
+    fn report_flags(&mut self, time: f64, excursion: [bool; 3], saturated: [bool; 3], log: &Logger) {
         let plant = &self.plant;
-        let excursion = plant.excursion(&JointLimits::TABLE_1);
         if excursion == self.limit_excursion && saturated == self.pressure_saturated {
             return; // the common case: nothing changed, nothing to log
         }
@@ -187,6 +196,7 @@ impl FmuModel for HydraulicManipulator {
             prepared: None,
             pose: None,
             published_load: None,
+            relations: None,
         }
     }
 
@@ -350,9 +360,33 @@ impl FmuModel for HydraulicManipulator {
     }
 
     fn update_discrete_states(&mut self, time: f64, log: &Logger) -> EventInfo {
-        // The flags change here only, where the event indicators located their edges.
-        let saturated = self.plant.pressure_saturated();
-        self.report_edges(time, saturated, log);
+        // The flags change here only, where the event indicators located their edges. At a
+        // located edge the indicator is zero to rounding and the state may still be a hair on
+        // the old side: an indicator within EDGE of zero takes its relation (z ≤ 0) to the new
+        // side, the crossing the host found; every other relation follows the state.
+        const EDGE: f64 = 1e-10;
+        let mut z = [0.0; 15];
+        self.event_indicators(&mut z);
+        let before = self.relations.unwrap_or_else(|| z.map(|v| v <= 0.0));
+        let limits = &JointLimits::TABLE_1;
+        let ps = self.plant.params.actuator.ps;
+        let scale = |k: usize| match k / 3 {
+            0 => limits.theta_min[k % 3].abs().max(1.0),
+            1 => limits.theta_max[k % 3].abs().max(1.0),
+            2 | 3 => limits.omega_max[k % 3].max(1.0),
+            _ => ps,
+        };
+        let now: [bool; 15] = core::array::from_fn(|k| {
+            if z[k].abs() <= EDGE * scale(k) {
+                !before[k]
+            } else {
+                z[k] <= 0.0
+            }
+        });
+        self.relations = Some(now);
+        let excursion = core::array::from_fn(|i| (0..4).any(|k| now[3 * k + i]));
+        let saturated = core::array::from_fn(|i| now[12 + i]);
+        self.report_flags(time, excursion, saturated, log);
         EventInfo::default()
     }
 
