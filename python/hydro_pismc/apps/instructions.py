@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import re
 import shutil
 import subprocess
@@ -27,7 +28,9 @@ WRAPPERS = {"plant doStep": "plant_do_step", "controller doStep": "controller_do
 
 def build() -> Path:
     subprocess.run(["cargo", "build", "--release", "--quiet", "--example", EXAMPLE], cwd=ROOT, check=True)
-    return ROOT / "target" / "release" / "examples" / EXAMPLE
+    # Where cargo put it: CARGO_TARGET_DIR (relative to the repository) if set, else target/.
+    target = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
+    return target / "release" / "examples" / EXAMPLE
 
 
 def counts(binary: Path, steps: int) -> dict[str, int]:
