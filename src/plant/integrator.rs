@@ -170,7 +170,9 @@ const MAX_GROWTH: f64 = 4.0;
 /// what k1 saw, so those components are also held to the first-order estimate dt (k5 − k1) / 2
 /// (trapezoid against Euler), which sees it.
 ///
-/// At most `budget` sub-step attempts are made, accepted or not.
+/// At most `budget()` sub-step attempts are made, accepted or not. `budget` must answer at least
+/// `budget_floor`, and is asked only once the attempts (or `n0`) reach that floor: the usual
+/// step takes one attempt and never pays for the bound.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn integrate_controlled<const N: usize, E>(
@@ -182,13 +184,15 @@ pub fn integrate_controlled<const N: usize, E>(
     h: f64,
     n0: usize,
     control: &ErrorControl<N>,
-    budget: usize,
+    budget_floor: usize,
+    budget: impl Fn() -> usize,
 ) -> Result<Controlled<N, E>, ControlFailure<N>> {
     if !first_slope.iter().all(|v| v.is_finite()) {
         return Err(ControlFailure::NonFinite);
     }
     let n0 = n0.max(1);
-    if n0 > budget {
+    // budget() ≥ budget_floor: below the floor the bound cannot bind.
+    if n0 > budget_floor && n0 > budget() {
         return Err(ControlFailure::TooMuchWork {
             at: *x,
             dt: h / n0 as f64,
@@ -202,7 +206,7 @@ pub fn integrate_controlled<const N: usize, E>(
     let (mut on_grid, mut left, mut remaining) = (true, n0, h);
     let (mut substeps, mut attempts) = (0usize, 0usize);
     loop {
-        if attempts >= budget {
+        if attempts >= budget_floor && attempts >= budget() {
             return Err(ControlFailure::TooMuchWork {
                 at: y,
                 dt,

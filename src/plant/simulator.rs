@@ -112,6 +112,8 @@ pub struct PreparedStep {
     params: PlantParams,
     dynamics: Dynamics,
     control: StepControl,
+    /// max_step and the tolerance are positive and finite (tested once here, not every step).
+    control_valid: bool,
     error_control: ErrorControl<9>,
 }
 
@@ -122,6 +124,10 @@ impl PreparedStep {
             params: *params,
             dynamics: Dynamics::new(params),
             control: *control,
+            control_valid: control.max_step.is_finite()
+                && control.max_step > 0.0
+                && control.tolerance.is_finite()
+                && control.tolerance > 0.0,
             error_control: control.error_control(params),
         }
     }
@@ -439,17 +445,12 @@ impl Plant {
         let PreparedStep {
             dynamics,
             control,
+            control_valid,
             error_control,
             ..
         } = prepared;
         let max_step = control.max_step;
-        let valid = h.is_finite()
-            && h >= 0.0
-            && max_step.is_finite()
-            && max_step > 0.0
-            && control.tolerance.is_finite()
-            && control.tolerance > 0.0;
-        if !valid {
+        if !(h.is_finite() && h >= 0.0 && *control_valid) {
             return Err(PlantError::InvalidStep { h, max_step });
         }
         let (u, load) = (self.u, self.load);
@@ -462,15 +463,17 @@ impl Plant {
                 dynamics.derivatives_link_torque_and_pose(&self.state, &u, load);
             return finish(self.state, &side, a.ps, 0, 0, (slope.omega_m, tau, pose));
         }
-        let budget = substep_budget(h);
+        // The work bound only where it can bind (a ceil and a call): the usual step's one
+        // sub-step attempt is far below its floor MIN_SUBSTEP_BUDGET.
+        let budget = || substep_budget(h);
         // The grid of max_step: no division when h ≤ max_step (the usual co-simulation step).
         let n_grid = if h <= max_step {
             1
-        } else if h / max_step > budget as f64 {
+        } else if h / max_step > budget() as f64 {
             return Err(PlantError::TooManySubsteps {
                 h,
                 max_step,
-                budget,
+                budget: budget(),
             });
         } else {
             super::integrator::substep_count(h, max_step)
@@ -520,7 +523,7 @@ impl Plant {
         let n0 = if dynamics.surely_within(&self.state, h, grid) {
             n_grid
         } else {
-            stiff_grid(dynamics, &self.state, &u, h, grid, budget)?
+            stiff_grid(dynamics, &self.state, &u, h, grid, budget())?
         };
         let run = integrate_controlled(
             f,
@@ -531,6 +534,7 @@ impl Plant {
             h,
             n0,
             error_control,
+            MIN_SUBSTEP_BUDGET,
             budget,
         );
         match run {
@@ -547,7 +551,7 @@ impl Plant {
                 let there = dynamics.stiffness(&PlantState::from_vector(&at), &u);
                 Err(PlantError::TooMuchWork {
                     h,
-                    budget,
+                    budget: budget(),
                     dt,
                     rate: there.rate(),
                     stiffest: there.dominant(),
