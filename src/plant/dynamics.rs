@@ -8,13 +8,21 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::actuator::{flow_gain_from, orifice_coefficient, spool_displacement};
+use super::actuator::{open_side, orifice_coefficient, pressure_margin, spool_displacement};
 use super::arm::{gravity, ArmCoefficients, ArmDynamics, PoseTrig};
 use super::linalg::solve_waist_decoupled;
 use super::load::{ExternalLoad, Reach};
 use super::params::{ActuatorParams, PlantParams};
 use super::state::PlantState;
 use super::stiffness::Screen;
+
+/// The three valves' spool displacements xv and open sides sgn(xv) ([`open_side`]) for a held
+/// command: what the pressure rate needs of u, computed once per step rather than per stage.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Valves {
+    pub xv: Vector3<f64>,
+    pub side: Vector3<f64>,
+}
 
 /// The right-hand side of one parameter set, with what does not depend on the state (the arm's
 /// coefficients, 4βe/Vt, Cd w / √ρ) computed once: build it once per step, evaluate it per RK4 stage.
@@ -160,10 +168,27 @@ impl Dynamics {
 
     /// ṖL = (4βe/Vt)(Kq xv − Dm ωm − Kt PL) for the command `u` (V).
     pub fn pressure_rate(&self, x: &PlantState, u: &Vector3<f64>) -> Vector3<f64> {
+        self.pressure_rate_at(x, &self.valves(u))
+    }
+
+    /// The valves' openings for the command `u`: constant over a step (zero-order hold).
+    pub fn valves(&self, u: &Vector3<f64>) -> Valves {
+        let a = &self.actuator;
+        let xv = u.map(|u| spool_displacement(a, u));
+        Valves {
+            xv,
+            side: xv.map(open_side),
+        }
+    }
+
+    /// [`Dynamics::pressure_rate`] with the valves' openings computed once for the step (the
+    /// same arithmetic: Kq = Cd w / √ρ · √max(Ps − sgn(xv) PL, 0), QL = Kq xv).
+    #[inline]
+    pub fn pressure_rate_at(&self, x: &PlantState, v: &Valves) -> Vector3<f64> {
         let a = &self.actuator;
         Vector3::from_fn(|i, _| {
-            let xv = spool_displacement(a, u[i]);
-            let ql = flow_gain_from(self.orifice, a.ps, xv, x.p_l[i]) * xv;
+            let kq = self.orifice * pressure_margin(a.ps, v.side[i], x.p_l[i]).max(0.0).sqrt();
+            let ql = kq * v.xv[i];
             self.four_beta_over_vt * (ql - a.dm * x.omega_m[i] - a.kt * x.p_l[i])
         })
     }
@@ -187,7 +212,7 @@ impl Dynamics {
     pub fn derivatives_near(
         &self,
         x: &PlantState,
-        u: &Vector3<f64>,
+        valves: &Valves,
         load: Option<&ExternalLoad>,
         base: &PoseTrig,
     ) -> PlantState {
@@ -195,7 +220,7 @@ impl Dynamics {
         PlantState {
             theta_m: x.omega_m,
             omega_m: self.acceleration_and_arm_at(x, &pose, load).0,
-            p_l: self.pressure_rate(x, u),
+            p_l: self.pressure_rate_at(x, valves),
         }
     }
 
@@ -205,7 +230,7 @@ impl Dynamics {
     pub fn derivatives_link_torque_and_pose(
         &self,
         x: &PlantState,
-        u: &Vector3<f64>,
+        valves: &Valves,
         load: Option<&ExternalLoad>,
     ) -> (PlantState, Vector3<f64>, PoseTrig) {
         let pose = self.pose(x);
@@ -214,7 +239,7 @@ impl Dynamics {
             PlantState {
                 theta_m: x.omega_m,
                 omega_m: alpha_m,
-                p_l: self.pressure_rate(x, u),
+                p_l: self.pressure_rate_at(x, valves),
             },
             tau,
             pose,

@@ -29,7 +29,7 @@ pub use arm::{
 };
 pub use dynamics::{
     derivatives, equilibrium, link_torque, motor_acceleration, motor_acceleration_and_link_torque,
-    pressure_rate, Dynamics,
+    pressure_rate, Dynamics, Valves,
 };
 pub use integrator::{integrate, integrate_controlled, rk4_step, substep_count, ErrorControl};
 pub use load::{ExternalLoad, Reach};

@@ -5,7 +5,7 @@ use core::fmt;
 use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::actuator::{open_side, pressure_margin, pressure_saturated, spool_displacement};
+use super::actuator::{pressure_margin, pressure_saturated, spool_displacement};
 use super::arm::PoseTrig;
 use super::dynamics::{equilibrium, Dynamics};
 use super::integrator::{integrate_controlled, integrate_from, ControlFailure, ErrorControl};
@@ -367,9 +367,10 @@ impl Plant {
         // addition from the step's start), so the two agree bit for bit where the error
         // estimate accepts a single sub-step.
         let base = dynamics.pose(&self.state);
+        let valves = dynamics.valves(&u);
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives_near(&PlantState::from_vector(v), &u, load, &base)
+                .derivatives_near(&PlantState::from_vector(v), &valves, load, &base)
                 .to_vector()
         };
         let (v, n) = if h == 0.0 {
@@ -456,11 +457,13 @@ impl Plant {
         let (u, load) = (self.u, self.load);
         let load = load.active();
         let a = &self.params.actuator;
-        // The open side of each valve, for the clamp's kink and flags below.
-        let side = u.map(|u| open_side(spool_displacement(a, u)));
+        // The valves' openings and open sides, once for the step (the right-hand side's, and
+        // the clamp's kink and flags below).
+        let valves = dynamics.valves(&u);
+        let side = valves.side;
         if h == 0.0 {
             let (slope, tau, pose) =
-                dynamics.derivatives_link_torque_and_pose(&self.state, &u, load);
+                dynamics.derivatives_link_torque_and_pose(&self.state, &valves, load);
             return finish(self.state, &side, a.ps, 0, 0, (slope.omega_m, tau, pose));
         }
         // The work bound only where it can bind (a ceil and a call): the usual step's one
@@ -486,12 +489,12 @@ impl Plant {
         };
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives_near(&PlantState::from_vector(v), &u, load, &base)
+                .derivatives_near(&PlantState::from_vector(v), &valves, load, &base)
                 .to_vector()
         };
         let fsal = |v: &SVector<f64, 9>| {
             let x = PlantState::from_vector(v);
-            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&x, &u, load);
+            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&x, &valves, load);
             (slope.to_vector(), (slope.omega_m, tau, pose))
         };
         // The valve clamp's kink: a joint's pressure margin Ps − sgn(xv) PL changes sign.
@@ -505,7 +508,7 @@ impl Plant {
             Some(alpha_m) => PlantState {
                 theta_m: self.state.omega_m,
                 omega_m: alpha_m,
-                p_l: dynamics.pressure_rate(&self.state, &u),
+                p_l: dynamics.pressure_rate_at(&self.state, &valves),
             }
             .to_vector(),
             None => f(&self.state.to_vector()),
