@@ -261,15 +261,18 @@ fn stiff_grid(
 /// flags from sgn(xv) per joint, `side`, and the supply pressure `ps`).
 // Inlined into the step (as `surely_within` and `integrate_controlled` are): measured fewer
 // instructions per step than a call (`hydro-pismc instructions`).
+// It commits `next` into `state` itself: handing the state and the outputs back through
+// nested Results cost a chain of copies of them (`hydro-pismc instructions`).
 #[inline(always)]
 fn finish(
+    state: &mut PlantState,
     next: PlantState,
     side: &Vector3<f64>,
     ps: f64,
     substeps: usize,
     rejected: usize,
     (alpha_m, tau, pose): (Vector3<f64>, Vector3<f64>, PoseTrig),
-) -> Result<(PlantState, Stepped), PlantError> {
+) -> Result<Stepped, PlantError> {
     // No short circuit: the 15 tests vectorise.
     let all_finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
     let finite = all_finite(next.theta_m.as_slice())
@@ -281,22 +284,19 @@ fn finish(
         return Err(PlantError::NonFinite);
     }
     // The clamp's own test (actuator::pressure_saturated) with each valve's open side known.
+    let saturated = |i: usize| pressure_margin(ps, side[i], next.p_l[i]) <= 0.0;
     let report = StepReport {
-        pressure_saturated: core::array::from_fn(|i| {
-            pressure_margin(ps, side[i], next.p_l[i]) <= 0.0
-        }),
+        pressure_saturated: [saturated(0), saturated(1), saturated(2)],
         substeps,
         rejected,
     };
-    Ok((
-        next,
-        Stepped {
-            report,
-            alpha_m,
-            tau,
-            pose,
-        },
-    ))
+    *state = next;
+    Ok(Stepped {
+        report,
+        alpha_m,
+        tau,
+        pose,
+    })
 }
 
 /// What a step gives besides the new state: its report, θ̈m and the link torque T at the new
@@ -429,20 +429,19 @@ impl Plant {
             prepared.is_for(&self.params),
             "a PreparedStep of other parameters"
         );
-        let (next, stepped) = self.advance(prepared, h, alpha_m, pose)?;
-        self.state = next;
-        Ok(stepped)
+        self.advance(prepared, h, alpha_m, pose)
     }
 
-    /// The step itself on the prepared right-hand side of `self.params`, without committing it:
-    /// the new state, and what it gives besides.
+    /// The step itself on the prepared right-hand side of `self.params`: the state committed
+    /// only when the step succeeds (in [`finish`]), and what it gives besides.
+    #[inline(always)]
     fn advance(
-        &self,
+        &mut self,
         prepared: &PreparedStep,
         h: f64,
         alpha_m: Option<Vector3<f64>>,
         pose: Option<PoseTrig>,
-    ) -> Result<(PlantState, Stepped), PlantError> {
+    ) -> Result<Stepped, PlantError> {
         let PreparedStep {
             dynamics,
             control,
@@ -464,7 +463,16 @@ impl Plant {
         if h == 0.0 {
             let (slope, tau, pose) =
                 dynamics.derivatives_link_torque_and_pose(&self.state, &valves, load);
-            return finish(self.state, &side, a.ps, 0, 0, (slope.omega_m, tau, pose));
+            let (state, ps) = (self.state, a.ps);
+            return finish(
+                &mut self.state,
+                state,
+                &side,
+                ps,
+                0,
+                0,
+                (slope.omega_m, tau, pose),
+            );
         }
         // The work bound only where it can bind (a ceil and a call): the usual step's one
         // sub-step attempt is far below its floor MIN_SUBSTEP_BUDGET.
@@ -540,11 +548,13 @@ impl Plant {
             MIN_SUBSTEP_BUDGET,
             budget,
         );
+        let ps = a.ps;
         match run {
             Ok(done) => finish(
+                &mut self.state,
                 PlantState::from_vector(&done.y),
                 &side,
-                a.ps,
+                ps,
                 done.substeps,
                 done.rejected,
                 done.at_end,

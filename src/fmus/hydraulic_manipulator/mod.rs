@@ -11,8 +11,8 @@
 use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
 use crate::plant::{
-    equilibrium, substep_budget, ExternalLoad, JointLimits, Plant, PlantParams, PoseTrig,
-    PreparedStep, StepControl,
+    equilibrium, substep_budget, ExternalLoad, JointLimits, Plant, PlantError, PlantParams,
+    PoseTrig, PreparedStep, StepControl,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -160,6 +160,23 @@ impl HydraulicManipulator {
     }
 }
 
+/// The failure of a plant step, with where the plant stood (out of line: the step's own path
+/// stays free of the message's formatting).
+#[cold]
+#[inline(never)]
+fn step_failure(plant: &Plant, time: f64, e: PlantError) -> Failure {
+    let message = format!(
+        "{e}: the state stays at t = {time} (theta_m = {:?}); inputs u = {:?} V",
+        plant.state.theta_m.as_slice(),
+        plant.u.as_slice()
+    );
+    if e.is_declined() {
+        Failure::discard(message)
+    } else {
+        Failure::error(message)
+    }
+}
+
 impl FmuModel for HydraulicManipulator {
     fn new() -> Self {
         HydraulicManipulator {
@@ -252,21 +269,10 @@ impl FmuModel for HydraulicManipulator {
         let prepared = self
             .prepared
             .get_or_insert_with(|| prepare(params, max_step, tolerance));
-        let stepped = self
-            .plant
-            .step_prepared(h, prepared, alpha_m, self.pose)
-            .map_err(|e| {
-                let message = format!(
-                    "{e}: the state stays at t = {time} (theta_m = {:?}); inputs u = {:?} V",
-                    self.plant.state.theta_m.as_slice(),
-                    self.plant.u.as_slice()
-                );
-                if e.is_declined() {
-                    Failure::discard(message)
-                } else {
-                    Failure::error(message)
-                }
-            })?;
+        let stepped = match self.plant.step_prepared(h, prepared, alpha_m, self.pose) {
+            Ok(stepped) => stepped,
+            Err(e) => return Err(step_failure(&self.plant, time, e)),
+        };
         self.pose = Some(stepped.pose);
         self.publish(stepped.alpha_m, stepped.tau);
         self.report_edges(time + h, stepped.report.pressure_saturated, log);
