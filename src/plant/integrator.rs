@@ -187,7 +187,8 @@ pub fn integrate_controlled<const N: usize, E>(
     budget_floor: usize,
     budget: impl Fn() -> usize,
 ) -> Result<Controlled<N, E>, ControlFailure<N>> {
-    if !first_slope.iter().all(|v| v.is_finite()) {
+    // No short circuit: the tests vectorise.
+    if !first_slope.iter().fold(true, |ok, v| ok & v.is_finite()) {
         return Err(ControlFailure::NonFinite);
     }
     let n0 = n0.max(1);

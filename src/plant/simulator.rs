@@ -523,7 +523,8 @@ impl Plant {
         };
         // A right-hand side that cannot be evaluated at the start is a failed computation,
         // whatever the stiffness bound (which is then not finite either) would say.
-        if !first_slope.iter().all(|v| v.is_finite()) {
+        // No short circuit: the nine tests vectorise (and are the integrator's own, below).
+        if !first_slope.iter().fold(true, |ok, v| ok & v.is_finite()) {
             return Err(PlantError::NonFinite);
         }
         // Refine the grid where it is beyond RK4's stability limit (module doc of `stiffness`).
