@@ -37,7 +37,22 @@ impl ExternalLoad {
     /// Exactly zero (then the right-hand side skips the load and keeps the unloaded bits).
     #[inline]
     pub fn is_none(&self) -> bool {
-        self.tau_ext == Vector3::zeros() && self.f_tip == Vector3::zeros()
+        // x == 0.0 (either sign) exactly when its bits without the sign are 0: one test for
+        // the six rather than six compares and branches (asked every step).
+        self.bits().iter().fold(0, |any, b| any | b << 1) == 0
+    }
+
+    /// The same bits as `other` (a sufficient test of equality, cheaper than six float
+    /// compares: 0.0 and −0.0 count as different).
+    #[inline]
+    pub fn same_bits(&self, other: &Self) -> bool {
+        let (a, b) = (self.bits(), other.bits());
+        (0..6).fold(0, |diff, i| diff | (a[i] ^ b[i])) == 0
+    }
+
+    fn bits(&self) -> [u64; 6] {
+        let (t, f) = (&self.tau_ext, &self.f_tip);
+        [t[0], t[1], t[2], f[0], f[1], f[2]].map(f64::to_bits)
     }
 
     /// `None` for no load, else the load: what the right-hand side takes.

@@ -196,8 +196,12 @@ impl FmuModel for HydraulicManipulator {
     fn inputs_changed(&mut self) {
         // θ̈m and T depend directly on the load inputs: recompute them when it changed (not for
         // a new u, which acts through PL only), and only once there is a state to evaluate.
+        // Compared by bits (cheaper; a zero of the other sign only republishes the same values).
         let load = self.load();
-        if self.published_load.is_some_and(|held| held != load) {
+        if self
+            .published_load
+            .is_some_and(|held| !held.same_bits(&load))
+        {
             self.plant.load = load;
             self.republish();
         }
@@ -262,8 +266,12 @@ impl FmuModel for HydraulicManipulator {
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), Failure> {
         self.plant.u = Vector3::from(self.io.u());
         self.plant.load = self.load();
-        // The held θ̈m is the first RK4 slope only if it is of this load.
-        let alpha_m = (self.published_load == Some(self.plant.load))
+        // The held θ̈m is the first RK4 slope only if it is of this load (compared by bits: a
+        // zero of the other sign only costs the first slope's evaluation, whose bits are the
+        // same).
+        let alpha_m = self
+            .published_load
+            .is_some_and(|held| held.same_bits(&self.plant.load))
             .then(|| Vector3::from(self.io.alpha_m()));
         let (params, max_step, tolerance) = (&self.plant.params, self.max_step, self.tolerance);
         let prepared = self
