@@ -120,12 +120,22 @@ impl HydraulicManipulator {
 
     /// Updates the limit and clamp flags from the plant after a step and logs where they change
     /// (once per excursion).
+    // Inlined, with the logging out of line: the common case (nothing changed) is a few compares
+    // next to the step's own θ and θ̇, not a call with the formatting's stack frame.
+    #[inline(always)]
     fn report_edges(&mut self, time: f64, saturated: [bool; 3], log: &Logger) {
-        let plant = &self.plant;
-        let excursion = plant.excursion(&JointLimits::TABLE_1);
+        let excursion = self.plant.excursion(&JointLimits::TABLE_1);
         if excursion == self.limit_excursion && saturated == self.pressure_saturated {
             return; // the common case: nothing changed, nothing to log
         }
+        self.log_edges(time, excursion, saturated, log);
+    }
+
+    /// [`HydraulicManipulator::report_edges`] where a flag changed.
+    #[cold]
+    #[inline(never)]
+    fn log_edges(&mut self, time: f64, excursion: [bool; 3], saturated: [bool; 3], log: &Logger) {
+        let plant = &self.plant;
         let theta = plant.theta();
         let omega = plant.omega();
         for i in 0..3 {
