@@ -5,7 +5,7 @@ use core::fmt;
 use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::actuator::{open_side, pressure_margin, pressure_saturated, spool_displacement};
+use super::actuator::{pressure_margin, pressure_saturated, spool_displacement};
 use super::arm::PoseTrig;
 use super::dynamics::{equilibrium, Dynamics};
 use super::integrator::{integrate_controlled, integrate_from, ControlFailure, ErrorControl};
@@ -112,6 +112,8 @@ pub struct PreparedStep {
     params: PlantParams,
     dynamics: Dynamics,
     control: StepControl,
+    /// max_step and the tolerance are positive and finite (tested once here, not every step).
+    control_valid: bool,
     error_control: ErrorControl<9>,
 }
 
@@ -122,6 +124,10 @@ impl PreparedStep {
             params: *params,
             dynamics: Dynamics::new(params),
             control: *control,
+            control_valid: control.max_step.is_finite()
+                && control.max_step > 0.0
+                && control.tolerance.is_finite()
+                && control.tolerance > 0.0,
             error_control: control.error_control(params),
         }
     }
@@ -260,15 +266,18 @@ fn stiff_grid(
 /// flags from sgn(xv) per joint, `side`, and the supply pressure `ps`).
 // Inlined into the step (as `surely_within` and `integrate_controlled` are): measured fewer
 // instructions per step than a call (`hydro-pismc instructions`).
+// It commits `next` into `state` itself: handing the state and the outputs back through
+// nested Results cost a chain of copies of them (`hydro-pismc instructions`).
 #[inline(always)]
 fn finish(
+    state: &mut PlantState,
     next: PlantState,
     side: &Vector3<f64>,
     ps: f64,
     substeps: usize,
     rejected: usize,
     (alpha_m, tau, pose): (Vector3<f64>, Vector3<f64>, PoseTrig),
-) -> Result<(PlantState, Stepped), PlantError> {
+) -> Result<Stepped, PlantError> {
     // No short circuit: the 15 tests vectorise.
     let all_finite = |v: &[f64]| v.iter().fold(true, |ok, x| ok & x.is_finite());
     let finite = all_finite(next.theta_m.as_slice())
@@ -280,22 +289,19 @@ fn finish(
         return Err(PlantError::NonFinite);
     }
     // The clamp's own test (actuator::pressure_saturated) with each valve's open side known.
+    let saturated = |i: usize| pressure_margin(ps, side[i], next.p_l[i]) <= 0.0;
     let report = StepReport {
-        pressure_saturated: core::array::from_fn(|i| {
-            pressure_margin(ps, side[i], next.p_l[i]) <= 0.0
-        }),
+        pressure_saturated: [saturated(0), saturated(1), saturated(2)],
         substeps,
         rejected,
     };
-    Ok((
-        next,
-        Stepped {
-            report,
-            alpha_m,
-            tau,
-            pose,
-        },
-    ))
+    *state = next;
+    Ok(Stepped {
+        report,
+        alpha_m,
+        tau,
+        pose,
+    })
 }
 
 /// What a step gives besides the new state: its report, θ̈m and the link torque T at the new
@@ -366,9 +372,10 @@ impl Plant {
         // addition from the step's start), so the two agree bit for bit where the error
         // estimate accepts a single sub-step.
         let base = dynamics.pose(&self.state);
+        let valves = dynamics.valves(&u);
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives_near(&PlantState::from_vector(v), &u, load, &base)
+                .derivatives_near(&PlantState::from_vector(v), &valves, load, &base)
                 .to_vector()
         };
         let (v, n) = if h == 0.0 {
@@ -427,55 +434,62 @@ impl Plant {
             prepared.is_for(&self.params),
             "a PreparedStep of other parameters"
         );
-        let (next, stepped) = self.advance(prepared, h, alpha_m, pose)?;
-        self.state = next;
-        Ok(stepped)
+        self.advance(prepared, h, alpha_m, pose)
     }
 
-    /// The step itself on the prepared right-hand side of `self.params`, without committing it:
-    /// the new state, and what it gives besides.
+    /// The step itself on the prepared right-hand side of `self.params`: the state committed
+    /// only when the step succeeds (in [`finish`]), and what it gives besides.
+    #[inline(always)]
     fn advance(
-        &self,
+        &mut self,
         prepared: &PreparedStep,
         h: f64,
         alpha_m: Option<Vector3<f64>>,
         pose: Option<PoseTrig>,
-    ) -> Result<(PlantState, Stepped), PlantError> {
+    ) -> Result<Stepped, PlantError> {
         let PreparedStep {
             dynamics,
             control,
+            control_valid,
             error_control,
             ..
         } = prepared;
         let max_step = control.max_step;
-        let valid = h.is_finite()
-            && h >= 0.0
-            && max_step.is_finite()
-            && max_step > 0.0
-            && control.tolerance.is_finite()
-            && control.tolerance > 0.0;
-        if !valid {
+        if !(h.is_finite() && h >= 0.0 && *control_valid) {
             return Err(PlantError::InvalidStep { h, max_step });
         }
         let (u, load) = (self.u, self.load);
         let load = load.active();
         let a = &self.params.actuator;
-        // The open side of each valve, for the clamp's kink and flags below.
-        let side = u.map(|u| open_side(spool_displacement(a, u)));
+        // The valves' openings and open sides, once for the step (the right-hand side's, and
+        // the clamp's kink and flags below).
+        let valves = dynamics.valves(&u);
+        let side = valves.side;
         if h == 0.0 {
             let (slope, tau, pose) =
-                dynamics.derivatives_link_torque_and_pose(&self.state, &u, load);
-            return finish(self.state, &side, a.ps, 0, 0, (slope.omega_m, tau, pose));
+                dynamics.derivatives_link_torque_and_pose(&self.state, &valves, load);
+            let (state, ps) = (self.state, a.ps);
+            return finish(
+                &mut self.state,
+                state,
+                &side,
+                ps,
+                0,
+                0,
+                (slope.omega_m, tau, pose),
+            );
         }
-        let budget = substep_budget(h);
+        // The work bound only where it can bind (a ceil and a call): the usual step's one
+        // sub-step attempt is far below its floor MIN_SUBSTEP_BUDGET.
+        let budget = || substep_budget(h);
         // The grid of max_step: no division when h ≤ max_step (the usual co-simulation step).
         let n_grid = if h <= max_step {
             1
-        } else if h / max_step > budget as f64 {
+        } else if h / max_step > budget() as f64 {
             return Err(PlantError::TooManySubsteps {
                 h,
                 max_step,
-                budget,
+                budget: budget(),
             });
         } else {
             super::integrator::substep_count(h, max_step)
@@ -488,12 +502,12 @@ impl Plant {
         };
         let f = |v: &SVector<f64, 9>| {
             dynamics
-                .derivatives_near(&PlantState::from_vector(v), &u, load, &base)
+                .derivatives_near(&PlantState::from_vector(v), &valves, load, &base)
                 .to_vector()
         };
         let fsal = |v: &SVector<f64, 9>| {
             let x = PlantState::from_vector(v);
-            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&x, &u, load);
+            let (slope, tau, pose) = dynamics.derivatives_link_torque_and_pose(&x, &valves, load);
             (slope.to_vector(), (slope.omega_m, tau, pose))
         };
         // The valve clamp's kink: a joint's pressure margin Ps − sgn(xv) PL changes sign.
@@ -507,14 +521,15 @@ impl Plant {
             Some(alpha_m) => PlantState {
                 theta_m: self.state.omega_m,
                 omega_m: alpha_m,
-                p_l: dynamics.pressure_rate(&self.state, &u),
+                p_l: dynamics.pressure_rate_at(&self.state, &valves),
             }
             .to_vector(),
             None => f(&self.state.to_vector()),
         };
         // A right-hand side that cannot be evaluated at the start is a failed computation,
         // whatever the stiffness bound (which is then not finite either) would say.
-        if !first_slope.iter().all(|v| v.is_finite()) {
+        // No short circuit: the nine tests vectorise (and are the integrator's own, below).
+        if !first_slope.iter().fold(true, |ok, v| ok & v.is_finite()) {
             return Err(PlantError::NonFinite);
         }
         // Refine the grid where it is beyond RK4's stability limit (module doc of `stiffness`).
@@ -525,7 +540,7 @@ impl Plant {
         let n0 = if dynamics.surely_within(&self.state, h, grid) {
             n_grid
         } else {
-            stiff_grid(dynamics, &self.state, &u, h, grid, budget)?
+            stiff_grid(dynamics, &self.state, &u, h, grid, budget())?
         };
         let run = integrate_controlled(
             f,
@@ -536,13 +551,16 @@ impl Plant {
             h,
             n0,
             error_control,
+            MIN_SUBSTEP_BUDGET,
             budget,
         );
+        let ps = a.ps;
         match run {
             Ok(done) => finish(
+                &mut self.state,
                 PlantState::from_vector(&done.y),
                 &side,
-                a.ps,
+                ps,
                 done.substeps,
                 done.rejected,
                 done.at_end,
@@ -552,7 +570,7 @@ impl Plant {
                 let there = dynamics.stiffness(&PlantState::from_vector(&at), &u);
                 Err(PlantError::TooMuchWork {
                     h,
-                    budget,
+                    budget: budget(),
                     dt,
                     rate: there.rate(),
                     stiffest: there.dominant(),

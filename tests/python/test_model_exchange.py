@@ -69,10 +69,10 @@ def test_the_description_declares_both_interfaces_and_the_states(plant_fmu):
 
 
 def test_cvode_reproduces_the_co_simulation_reference_run(plant_fmu):
-    # The first second of the committed 4 s run (tests/data; MODEL.md §4 start, ±0.5 V sines held
-    # over each 1e-4 s step, a solver restart at each): within 1e-6 of each signal's scale.
-    t_end = 1.0
-    res = _simulate_me(plant_fmu, t_end, solver="CVode", relative_tolerance=1e-12, output_interval=0.01)
+    # The committed 4 s run (tests/data; MODEL.md §4 start, ±0.5 V sines held over each 1e-4 s
+    # step: 40,000 input events, a solver restart at each): within 1e-6 of each signal's scale.
+    t_end = 4.0
+    res = _simulate_me(plant_fmu, t_end, solver="CVode", relative_tolerance=1e-11, output_interval=0.01)
     csv = ref.read_csv(REPO / "tests" / "data" / "hydraulic_manipulator_open_loop.csv")
     rows = csv["time"] <= t_end + 1e-12
     for name in ref.PLANT_SIGNALS:
@@ -82,13 +82,21 @@ def test_cvode_reproduces_the_co_simulation_reference_run(plant_fmu):
 
 
 def test_fmpy_euler_converges_at_first_order(plant_fmu):
+    # Constant commands (fmpy's Euler steps to the next input event or output point, so a sampled
+    # input would fix its step; its step is the output interval): halving the step halves the
+    # error against CVode at 1e-12.
     t_end = 0.02
-    exact = _simulate_me(plant_fmu, t_end, solver="CVode", relative_tolerance=1e-12, output_interval=1e-3)
-    times = np.arange(1, 21) * 1e-3
+    start = {**ref.plant_start_values(), "u[1]": 0.5, "u[2]": -0.3, "u[3]": 0.2}
+
+    def simulate(interval, **kwargs):
+        return simulate_fmu(str(plant_fmu), fmi_type="ModelExchange", stop_time=t_end, start_values=start,
+                            output=ref.PLANT_SIGNALS, output_interval=interval, **kwargs)
+
+    exact = simulate(1e-3, solver="CVode", relative_tolerance=1e-12)
     errors = []
-    for step in (2e-5, 1e-5, 5e-6):
-        res = _simulate_me(plant_fmu, t_end, solver="Euler", step_size=step, output_interval=1e-3)
-        errors.append(max(np.max(np.abs(_at(res, times, n) - _at(exact, times, n))) / np.max(np.abs(exact[n]))
+    for step in (4e-5, 2e-5, 1e-5):
+        res = simulate(step, solver="Euler", step_size=step)
+        errors.append(max(float(np.max(np.abs(_at(res, exact["time"], n) - exact[n])) / np.max(np.abs(exact[n])))
                           for n in ("theta[2]", "omega[2]", "p_L[2]")))
     ratios = [errors[0] / errors[1], errors[1] / errors[2]]
     assert all(1.8 < r < 2.2 for r in ratios), (errors, ratios)

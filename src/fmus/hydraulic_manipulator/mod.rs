@@ -13,8 +13,8 @@ use crate::fmi::logging::Message;
 use crate::fmi::{Failure, FmuModel, Logger};
 use crate::plant::actuator::{open_side, pressure_margin, spool_displacement};
 use crate::plant::{
-    equilibrium, substep_budget, Dynamics, ExternalLoad, JointLimits, Plant, PlantParams,
-    PlantState, PoseTrig, PreparedStep, StepControl,
+    equilibrium, substep_budget, Dynamics, ExternalLoad, JointLimits, Plant, PlantError,
+    PlantParams, PlantState, PoseTrig, PreparedStep, StepControl,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -138,17 +138,34 @@ impl HydraulicManipulator {
 
     /// Updates the limit and clamp flags from the plant after a step and logs where they change
     /// (once per excursion).
+    // Inlined, with the logging out of line: the common case (nothing changed) is a few compares
+    // next to the step's own θ and θ̇, not a call with the formatting's stack frame.
+    #[inline(always)]
     fn report_edges(&mut self, time: f64, saturated: [bool; 3], log: &Logger) {
         let excursion = self.plant.excursion(&JointLimits::TABLE_1);
         self.report_flags(time, excursion, saturated, log);
     }
 
     /// Takes the new flags and logs where they change (once per excursion).
-    fn report_flags(&mut self, time: f64, excursion: [bool; 3], saturated: [bool; 3], log: &Logger) {
-        let plant = &self.plant;
+    #[inline(always)]
+    fn report_flags(
+        &mut self,
+        time: f64,
+        excursion: [bool; 3],
+        saturated: [bool; 3],
+        log: &Logger,
+    ) {
         if excursion == self.limit_excursion && saturated == self.pressure_saturated {
             return; // the common case: nothing changed, nothing to log
         }
+        self.log_edges(time, excursion, saturated, log);
+    }
+
+    /// [`HydraulicManipulator::report_edges`] where a flag changed.
+    #[cold]
+    #[inline(never)]
+    fn log_edges(&mut self, time: f64, excursion: [bool; 3], saturated: [bool; 3], log: &Logger) {
+        let plant = &self.plant;
         let theta = plant.theta();
         let omega = plant.omega();
         for i in 0..3 {
@@ -183,6 +200,23 @@ impl HydraulicManipulator {
     }
 }
 
+/// The failure of a plant step, with where the plant stood (out of line: the step's own path
+/// stays free of the message's formatting).
+#[cold]
+#[inline(never)]
+fn step_failure(plant: &Plant, time: f64, e: PlantError) -> Failure {
+    let message = format!(
+        "{e}: the state stays at t = {time} (theta_m = {:?}); inputs u = {:?} V",
+        plant.state.theta_m.as_slice(),
+        plant.u.as_slice()
+    );
+    if e.is_declined() {
+        Failure::discard(message)
+    } else {
+        Failure::error(message)
+    }
+}
+
 impl FmuModel for HydraulicManipulator {
     fn new() -> Self {
         HydraulicManipulator {
@@ -203,8 +237,12 @@ impl FmuModel for HydraulicManipulator {
     fn inputs_changed(&mut self) {
         // θ̈m and T depend directly on the load inputs: recompute them when it changed (not for
         // a new u, which acts through PL only), and only once there is a state to evaluate.
+        // Compared by bits (cheaper; a zero of the other sign only republishes the same values).
         let load = self.load();
-        if self.published_load.is_some_and(|held| held != load) {
+        if self
+            .published_load
+            .is_some_and(|held| !held.same_bits(&load))
+        {
             self.plant.load = load;
             self.republish();
         }
@@ -269,28 +307,21 @@ impl FmuModel for HydraulicManipulator {
     fn do_step(&mut self, time: f64, h: f64, log: &Logger) -> Result<(), Failure> {
         self.plant.u = Vector3::from(self.io.u());
         self.plant.load = self.load();
-        // The held θ̈m is the first RK4 slope only if it is of this load.
-        let alpha_m = (self.published_load == Some(self.plant.load))
+        // The held θ̈m is the first RK4 slope only if it is of this load (compared by bits: a
+        // zero of the other sign only costs the first slope's evaluation, whose bits are the
+        // same).
+        let alpha_m = self
+            .published_load
+            .is_some_and(|held| held.same_bits(&self.plant.load))
             .then(|| Vector3::from(self.io.alpha_m()));
         let (params, max_step, tolerance) = (&self.plant.params, self.max_step, self.tolerance);
         let prepared = self
             .prepared
             .get_or_insert_with(|| prepare(params, max_step, tolerance));
-        let stepped = self
-            .plant
-            .step_prepared(h, prepared, alpha_m, self.pose)
-            .map_err(|e| {
-                let message = format!(
-                    "{e}: the state stays at t = {time} (theta_m = {:?}); inputs u = {:?} V",
-                    self.plant.state.theta_m.as_slice(),
-                    self.plant.u.as_slice()
-                );
-                if e.is_declined() {
-                    Failure::discard(message)
-                } else {
-                    Failure::error(message)
-                }
-            })?;
+        let stepped = match self.plant.step_prepared(h, prepared, alpha_m, self.pose) {
+            Ok(stepped) => stepped,
+            Err(e) => return Err(step_failure(&self.plant, time, e)),
+        };
         self.pose = Some(stepped.pose);
         self.publish(stepped.alpha_m, stepped.tau);
         self.report_edges(time + h, stepped.report.pressure_saturated, log);
@@ -316,9 +347,10 @@ impl FmuModel for HydraulicManipulator {
         let prepared = self
             .prepared
             .get_or_insert_with(|| prepare(params, max_step, tolerance));
-        let (dx, tau, pose) = prepared.dynamics().derivatives_link_torque_and_pose(
+        let dynamics = prepared.dynamics();
+        let (dx, tau, pose) = dynamics.derivatives_link_torque_and_pose(
             &self.plant.state,
-            &self.plant.u,
+            &dynamics.valves(&self.plant.u),
             self.plant.load.active(),
         );
         self.pose = Some(pose);
