@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HydraulicManipulator" guid="{b0be9c25-257a-419d-1119-e9cb153e0431}" description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state; alpha_m and tau also directly on the external load inputs tau_ext and f_tip (no direct feedthrough from u)." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="15">
+<fmiModelDescription fmiVersion="2.0" modelName="HydraulicManipulator" guid="{d7569311-9746-8fe6-eab9-b467c60f77ff}" description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state; alpha_m and tau also directly on the external load inputs tau_ext and f_tip (no direct feedthrough from u)." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured" numberOfEventIndicators="15">
   <ModelExchange modelIdentifier="HydraulicManipulator" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="HydraulicManipulator" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -399,9 +399,9 @@
       <Unknown index="34" dependencies=""/>
       <Unknown index="35" dependencies=""/>
       <Unknown index="36" dependencies=""/>
-      <Unknown index="37" dependencies="1 41 58 59 60 61 64 65 66 67 68 69 70 71 72"/>
-      <Unknown index="38" dependencies="2 40 42 43 44 45 46 47 48 49 57 58 59 60 61 64 65 66 67 68 69 70 71 72"/>
-      <Unknown index="39" dependencies="3 40 42 43 45 47 49 57 58 59 60 61 64 65 66 67 68 69 70 71 72"/>
+      <Unknown index="37" dependencies="1 41 58 59 60 61 64 65 66 67 68 69 70 71"/>
+      <Unknown index="38" dependencies="2 40 42 43 44 45 46 47 48 49 57 58 59 60 61 64 65 66 67 68 69 70 71"/>
+      <Unknown index="39" dependencies="3 40 42 43 45 47 49 57 58 59 60 61 64 65 66 67 68 69 70 71"/>
       <Unknown index="74" dependencies="41"/>
       <Unknown index="75" dependencies="42"/>
       <Unknown index="76" dependencies="43"/>

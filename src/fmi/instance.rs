@@ -163,8 +163,15 @@ impl<M: FmuModel> Instance<M> {
         self.state = FmiState::Error;
     }
 
-    /// The one place the state machine is enforced.
+    /// The one place the state machine is enforced: the call's interface, then the table.
     pub fn require(&self, call: Call, function: &str) -> Result<(), Failure> {
+        let me = self.interface == Interface::ModelExchange;
+        if call.model_exchange().is_some_and(|of_me| of_me != me) {
+            return Err(Failure::error(format!(
+                "{function}: illegal call sequence: not a function of {:?} (this instance's fmuType)",
+                self.interface
+            )));
+        }
         if allowed(call, self.state) {
             Ok(())
         } else {
@@ -654,7 +661,7 @@ impl<M: FmuModel> Instance<M> {
         self.require(Call::GetDirectionalDerivative, F)?;
         if !M::DIRECTIONAL_DERIVATIVES {
             return Err(format!(
-                "{F}: {} declares providesDirectionalDerivative=\"false\"",
+                "{F}: not supported: {} declares providesDirectionalDerivative=\"false\"",
                 M::MODEL_IDENTIFIER
             )
             .into());

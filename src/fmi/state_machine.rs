@@ -103,6 +103,31 @@ impl Call {
     ];
 }
 
+impl Call {
+    /// `Some(true)`: a Model Exchange function, `Some(false)`: a Co-Simulation one (each refused
+    /// on an instance of the other interface, whatever its state), `None`: common to both.
+    pub fn model_exchange(self) -> Option<bool> {
+        match self {
+            Call::EnterEventMode
+            | Call::NewDiscreteStates
+            | Call::EnterContinuousTimeMode
+            | Call::CompletedIntegratorStep
+            | Call::SetTime
+            | Call::SetContinuousStates
+            | Call::GetEventIndicators
+            | Call::GetContinuousStates
+            | Call::GetDerivatives
+            | Call::GetNominalsOfContinuousStates => Some(true),
+            Call::SetRealInputDerivatives
+            | Call::GetRealOutputDerivatives
+            | Call::DoStep
+            | Call::CancelStep
+            | Call::GetStatus => Some(false),
+            _ => None,
+        }
+    }
+}
+
 /// The table. Rows follow the standard's §4.2.4 and §3.2.3 (and the Reference FMUs' masks).
 pub fn allowed(call: Call, state: FmiState) -> bool {
     use FmiState::*;

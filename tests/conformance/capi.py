@@ -1,7 +1,7 @@
 """The FMI 2.0 C API of a packaged FMU, loaded directly with ctypes (no importer in between).
 
-Every one of the 34 functions of the FMI 2.0 common and co-simulation API gets its exact C
-signature. Pointer arguments are declared ``c_void_p`` so a harness can pass NULL, a buffer, or
+Every one of the 44 functions of the FMI 2.0 API (common, co-simulation, model exchange: every
+FMU exports all of them) gets its exact C signature. Pointer arguments are declared ``c_void_p`` so a harness can pass NULL, a buffer, or
 a ``byref`` freely; it is the harness's job to pass buffers at least as large as their counts
 (a larger count than the buffer would make any C library read out of bounds).
 
@@ -94,9 +94,24 @@ SIGNATURES: dict[str, tuple] = {
     "fmi2GetIntegerStatus": (c_int, [COMPONENT, c_int, P]),
     "fmi2GetBooleanStatus": (c_int, [COMPONENT, c_int, P]),
     "fmi2GetStringStatus": (c_int, [COMPONENT, c_int, P]),
+    # model exchange
+    "fmi2EnterEventMode": (c_int, [COMPONENT]),
+    "fmi2NewDiscreteStates": (c_int, [COMPONENT, P]),
+    "fmi2EnterContinuousTimeMode": (c_int, [COMPONENT]),
+    "fmi2CompletedIntegratorStep": (c_int, [COMPONENT, c_int, P, P]),
+    "fmi2SetTime": (c_int, [COMPONENT, c_double]),
+    "fmi2SetContinuousStates": (c_int, [COMPONENT, P, c_size_t]),
+    "fmi2GetDerivatives": (c_int, [COMPONENT, P, c_size_t]),
+    "fmi2GetEventIndicators": (c_int, [COMPONENT, P, c_size_t]),
+    "fmi2GetContinuousStates": (c_int, [COMPONENT, P, c_size_t]),
+    "fmi2GetNominalsOfContinuousStates": (c_int, [COMPONENT, P, c_size_t]),
 }
 FUNCTIONS = tuple(SIGNATURES)
-assert len(FUNCTIONS) == 34
+assert len(FUNCTIONS) == 44
+# The common and co-simulation functions: what a Co-Simulation instance answers (the call
+# matrix's rows; tests/python/test_model_exchange_matrix.py covers a Model Exchange instance).
+CO_SIMULATION_FUNCTIONS = FUNCTIONS[:34]
+MODEL_EXCHANGE_FUNCTIONS = FUNCTIONS[34:]
 
 
 def uints(values) -> ctypes.Array:

@@ -1,5 +1,5 @@
 """Binary hygiene of each packaged FMU's shared library: its dynamic symbol table exports exactly
-the 34 fmi2* functions of FMI 2.0 (fmus/exports.map hides fmi-sys's `callback_log`), it needs
+the 44 fmi2* functions of FMI 2.0 (fmus/exports.map hides fmi-sys's `callback_log`), it needs
 nothing beyond the C runtime (libc, libm, libgcc_s, the dynamic loader; libpthread and libdl,
 separate libraries in the glibc 2.17 the linux64 binary is built against), and the newest glibc
 symbol version it needs is recorded (binutils: nm -D, readelf -d, objdump -T).

@@ -30,7 +30,8 @@ from ctypes import c_char_p, c_double, c_int, c_size_t, c_void_p
 from dataclasses import dataclass, field
 
 from . import table as T
-from .capi import ERROR, FUNCTIONS, LAST_SUCCESSFUL_TIME, OK, TERMINATED, WARNING, Library, doubles, ints, uints
+from .capi import CO_SIMULATION_FUNCTIONS as FUNCTIONS
+from .capi import ERROR, LAST_SUCCESSFUL_TIME, OK, TERMINATED, WARNING, Library, doubles, ints, uints
 
 H = 1e-4
 
@@ -338,7 +339,7 @@ def expectation(case: Case, probe: str) -> tuple[object, str]:
         if not T.settable(v.causality, v.variability, v.initial, case.base):
             return ERROR, "variable:" + v.name
         return OK, "ok"
-    return T.expected(probe, case.base)
+    return T.expected(probe, case.base, case.lib.md.co_simulation)
 
 
 def run_case(lib: Library, prof: dict, state: str, probe: str) -> dict:

@@ -375,6 +375,17 @@ class Harness:
             logging_on,
             label=label,
         )
+        if kind == 0 and lib.md.model_exchange is not None and name and guid == lib.guid.encode() and cb is not None:
+            # fmi2ModelExchange, offered by this FMU: valid if nothing else is hostile. The shadow
+            # models Co-Simulation only (test_model_exchange.py covers Model Exchange), so the
+            # instance is freed at once.
+            valid = what not in (0, 2, 4, 5, 6) if hostile else True
+            if handle:
+                self.invoke(lib, "fmi2FreeInstance", handle)
+                lib.logs.pop(env, None)
+                if not valid:
+                    self.fail(f"fmi2Instantiate({label}) returned a component")
+                return
         if bool(handle) != valid:
             self.fail(f"fmi2Instantiate({label}) returned {'a component' if handle else 'NULL'}")
         if not handle:
@@ -674,12 +685,21 @@ class Harness:
             n = self.count() if rng.random() < 0.5 else 0
             vrs, _ = self.vr_array(lib, "Real", n)
             if function == "fmi2GetDirectionalDerivative":
-                status = self.invoke(lib, function, c, vrs, n, vrs, n, self.out_array("Real", n), self.out_array("Real", n))
+                seed = self.out_array("Real", n)
+                status = self.invoke(lib, function, c, vrs, n, vrs, n, seed, self.out_array("Real", n))
+                # A provider answers when every reference is both an unknown and a known (a
+                # continuous state: an output that is a state) and the seeds are finite.
+                states = {v.value_reference for v in lib.md.states()}
+                valid = n == 0 or (vrs is not None and seed is not None and n < MAX_COUNT
+                                   and all(vrs[i] in states for i in range(n))
+                                   and all(math.isfinite(seed[i]) for i in range(n)))
+                if status == OK and not (T.unsupported(function, lib.md.co_simulation) is False and valid):
+                    self.fail(f"{function} returned OK for a call it must refuse (n = {n})")
             else:
                 order = self.out_array("Integer", n)
                 status = self.invoke(lib, function, c, vrs, n, order, self.out_array("Real", n))
-            if status == OK:
-                self.fail(f"{function} (unsupported) returned OK")
+                if status == OK:
+                    self.fail(f"{function} (unsupported) returned OK")
         elif function in ("fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus"):
             kind = rng.choice([0, 1, 2, 3, 2, 3, -1, 99])
             out = {"fmi2GetRealStatus": c_double(), "fmi2GetStringStatus": c_char_p()}.get(function, c_int())

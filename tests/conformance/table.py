@@ -82,18 +82,24 @@ ALLOWED: dict[str, frozenset] = {
 # Functions that do not take a component (answered the same in every state).
 NO_INSTANCE = ("fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2Instantiate")
 
-# What this FMU does not support, per its modelDescription.xml capability flags
-# (providesDirectionalDerivative, canInterpolateInputs, maxOutputDerivativeOrder = 0) and its
-# synchronous doStep (no pending step to cancel). In a state the table allows they return
-# fmi2Error with a "not supported" message.
+# What these FMUs do not support, per their modelDescription.xml capability flags
+# (canInterpolateInputs, maxOutputDerivativeOrder = 0; providesDirectionalDerivative where it is
+# "false") and their synchronous doStep (no pending step to cancel). In a state the table allows
+# they return fmi2Error with a "not supported" message.
 UNSUPPORTED = frozenset(
     {
-        "fmi2GetDirectionalDerivative",
         "fmi2SetRealInputDerivatives",
         "fmi2GetRealOutputDerivatives",
         "fmi2CancelStep",
     }
 )
+
+
+def unsupported(function: str, co_simulation: dict[str, str] | None = None) -> bool:
+    """Not supported by an FMU with these <CoSimulation> capability attributes."""
+    if function == "fmi2GetDirectionalDerivative":
+        return (co_simulation or {}).get("providesDirectionalDerivative", "false") != "true"
+    return function in UNSUPPORTED
 
 # Status queries whose kind the slave cannot answer (§2.1.3: "fmi2Discard is returned"): the
 # probes ask fmi2GetStatus(fmi2DoStepStatus) and fmi2GetStringStatus(fmi2PendingStatus) of a
@@ -131,7 +137,7 @@ def settable(causality: str, variability: str, initial: str | None, state: str) 
     return False
 
 
-def expected(function: str, state: str) -> tuple[int, str]:
+def expected(function: str, state: str, co_simulation: dict[str, str] | None = None) -> tuple[int, str]:
     """(status, reason) this project's FMUs must answer for a valid call in ``state``.
 
     reason: "ok", "sequence" (refused by the state machine: fmi2Error and an "illegal call
@@ -140,7 +146,7 @@ def expected(function: str, state: str) -> tuple[int, str]:
     """
     if not allowed(function, state):
         return 3, "sequence"
-    if function in UNSUPPORTED:
+    if unsupported(function, co_simulation):
         return 3, "unsupported"
     if function in DISCARDED:
         return 2, "discard"

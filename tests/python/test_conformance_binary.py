@@ -20,7 +20,7 @@ def test_binary_hygiene(fmu):
     print(f"{fmu.name}: {r['export_count']} exports, NEEDED {r['needed']}, newest GLIBC_{r['newest_glibc']} ({r['newest_glibc_symbols']})")
     assert r["unexpected_exports"] == [], "only fmi2* may leave an FMU (see fmus/exports.map)"
     assert r["missing_exports"] == []
-    assert r["export_count"] == 34
+    assert r["export_count"] == 44
     assert r["unexpected_needed"] == [], r["needed"]
     assert r["newest_glibc"] is not None
     # Recorded in out/conformance.md; the linux64 binary is built against glibc 2.17 (issue 13).

@@ -11,7 +11,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from conformance import table  # noqa: E402
-from conformance.capi import FUNCTIONS  # noqa: E402
+from conformance.capi import CO_SIMULATION_FUNCTIONS as FUNCTIONS  # noqa: E402
 from conformance.child import FMUS, PASS_THROUGH, require_fmus, run_module  # noqa: E402
 
 

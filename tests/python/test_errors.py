@@ -127,7 +127,10 @@ def test_unsupported_functions_are_refused(make_plant):
     twin, _ = make_plant(LOADED)
     refused(messages, lambda: plant.slave.setRealInputDerivatives([1], [1], [0.0]), mentions="not supported")
     refused(messages, lambda: plant.slave.getRealOutputDerivatives([11], [1]), mentions="not supported")
-    refused(messages, lambda: plant.slave.getDirectionalDerivative([11], [1], [1.0]), mentions="not supported")
+    # Directional derivatives are provided, of outputs and state derivatives only.
+    refused(messages, lambda: plant.slave.getDirectionalDerivative([100], [1], [1.0]), mentions="neither an output")
+    refused(messages, lambda: plant.slave.getDirectionalDerivative([11], [100], [1.0]), mentions="neither an input")
+    refused(messages, lambda: plant.slave.getDirectionalDerivative([11], [1], [math.nan]), mentions="not finite")
     refused(messages, plant.slave.cancelStep)
     keeps_stepping(plant, twin)
 
@@ -255,17 +258,22 @@ def test_wrong_guid_fails_to_instantiate(plant_dir):
         ok.step(1e-4)
 
 
-def test_model_exchange_is_refused(plant_dir):
-    """fmuType = fmi2ModelExchange: NULL from fmi2Instantiate (a Co-Simulation FMU only)."""
+def test_model_exchange_is_refused_by_the_controller_and_an_unknown_fmu_type_by_both(plant_dir):
+    """fmuType = fmi2ModelExchange: NULL from the controller's fmi2Instantiate (Co-Simulation
+    only; the plant offers both); any other fmuType: NULL from both."""
     from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 
-    with Fmu(plant_dir) as plant:
-        seen = []
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: seen.append(msg))
-        c = plant.slave.fmi2Instantiate(b"me", 0, plant.md.guid.encode(), b"", ctypes.byref(cb), 0, 0)
-        assert c is None
-        assert any(b"Co-Simulation" in m for m in seen)
+    from conftest import REPO
+
+    for fmu, kind, says in [(REPO / "dist" / "PismcController.fmu", 0, b"Co-Simulation"),
+                            (plant_dir, 7, b"neither"), (REPO / "dist" / "PismcController.fmu", 7, b"neither")]:
+        with Fmu(fmu) as unit:
+            seen = []
+            cb = fmi2CallbackFunctions()
+            cb.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, cat, msg: seen.append(msg))
+            c = unit.slave.fmi2Instantiate(b"me", kind, unit.md.guid.encode(), b"", ctypes.byref(cb), 0, 0)
+            assert c is None
+            assert any(says in m for m in seen), seen
 
 
 # -- doStep arguments ---------------------------------------------------------------------------

@@ -87,10 +87,14 @@ def effects(plant_dir, md, base):
     return out
 
 
-def test_initial_unknowns_are_the_outputs(md):
-    """FMI 2.0: InitialUnknowns holds the outputs (and nothing here is calculatedParameter)."""
+def test_initial_unknowns_are_the_outputs_and_the_state_derivatives(md):
+    """FMI 2.0 §2.2.8: InitialUnknowns holds the outputs and the continuous states and state
+    derivatives with initial calculated (here the states and two of the three derivatives are
+    outputs; der(p_L) are locals), and nothing here is calculatedParameter."""
     outputs = {v.index for v in md.variables if v.causality == "output"}
-    assert {u.index for u in md.initial_unknowns} == outputs
+    derivatives = {d.index for d in md.derivatives}
+    states = {v.index for v in md.states()}
+    assert {u.index for u in md.initial_unknowns} == outputs | derivatives | states
     assert {u.index for u in md.outputs} == outputs
 
 

@@ -71,7 +71,7 @@ def test_linux64_exports_only_fmi2_and_needs_at_most_glibc_2_17(model, extracted
     so = extracted[(model, "linux64")]
     assert "ELF 64-bit LSB shared object, x86-64" in _run("file", str(so))
     exported = sorted(line.split()[-1] for line in _run("nm", "-D", "--defined-only", str(so)).splitlines())
-    assert exported == sorted(binaries.FMI2_FUNCTIONS) and len(exported) == 34
+    assert exported == sorted(binaries.FMI2_FUNCTIONS) and len(exported) == 44
     versions = set(re.findall(r"\bGLIBC_([0-9.]+)", _run("objdump", "-T", str(so))))
     newest = max(versions, key=lambda v: tuple(map(int, v.split("."))))
     print(f"{model}.so: {len(exported)} exports, newest GLIBC_{newest}, {so.stat().st_size} bytes")
@@ -88,10 +88,10 @@ def test_win64_exports_only_fmi2(model, extracted):
     dump = _run("x86_64-w64-mingw32-objdump", "-p", str(dll))
     table = dump[dump.index("[Ordinal/Name Pointer] Table"):].split("\n\n")[0]
     exported = sorted(re.findall(r"^\s*\[\s*\d+\]\s+(\S+)$", table, re.M))
-    assert exported == sorted(binaries.FMI2_FUNCTIONS) and len(exported) == 34
+    assert exported == sorted(binaries.FMI2_FUNCTIONS) and len(exported) == 44
     # No exports by ordinal only: the export address table has exactly as many entries as names.
     m = re.search(r"Address Table -- Ordinal Base \d+\n((?:\s*\[\s*\d+\].*\n)+)", dump)
-    assert m and len(m.group(1).strip().splitlines()) == 34
+    assert m and len(m.group(1).strip().splitlines()) == 44
     # Plain Windows DLLs only (Rust's std for windows-gnu also wants bcryptprimitives.dll, which
     # the FMUs never reach), no timestamp (same inputs, same bytes), stripped.
     imports = set(re.findall(r"DLL Name: (\S+)", dump))
@@ -296,7 +296,7 @@ def test_merging_a_darwin64_dylib_checks_its_mach_o_exports(tmp_path):
     info = _run(sys.executable, "-m", "fmpy.cli", "info", str(out))
     assert re.search(r"Platforms\s+darwin64, linux64, win64", info), info
     # One function short, one too many:
-    for functions, text in [(binaries.FMI2_FUNCTIONS[:-1], "missing ['fmi2GetStringStatus']"),
+    for functions, text in [(binaries.FMI2_FUNCTIONS[:-1], f"missing ['{binaries.FMI2_FUNCTIONS[-1]}']"),
                             ((*binaries.FMI2_FUNCTIONS, "callback_log"), "extra ['callback_log']")]:
         bad = _fake_dylib(tmp_path, md.guid, functions, name="bad.dylib")
         proc = _merge(str(DIST / "HydraulicManipulator.fmu"), f"darwin64={bad}", "--out", str(tmp_path / "bad.fmu"))

@@ -29,6 +29,7 @@ COMMANDS: dict[str, str] = {
     "tables": "the README's interface tables from the model descriptions (--update-readme, --check-readme)",
     "bench": "throughput: criterion, fmpy loop vs the pass-through floor, native runner, numpy",
     "instructions": "callgrind instructions per closed-loop step, plant doStep and controller doStep",
+    "linearize": "the plant's A, B, C, D at an operating point from its directional derivatives, vs MODEL.md 7.1",
 }
 
 

@@ -35,6 +35,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--environment", type=Path, help="a third unit wired by name, e.g. dist/ContactWall.fmu")
     ap.add_argument("--set-environment", action="append", default=[], metavar="NAME=VALUE",
                     help="a start value of the environment (repeatable), e.g. k=2e5")
+    ap.add_argument("--plant-interface", choices=("cs", "me"), default="cs",
+                    help="me: the plant as Model Exchange, integrated here by fmpy's CVode between samples")
+    ap.add_argument("--rtol", type=float, default=1e-8, help="CVode's relative tolerance (--plant-interface me)")
     ap.add_argument("--csv", type=Path, help="write the trace here")
     ap.add_argument("--plot", type=Path, help="write a PNG of errors and commands here")
     args = ap.parse_args(argv)
@@ -49,7 +52,15 @@ def main(argv: list[str] | None = None) -> int:
         environment[name] = float(value)
     sc = Scenario(law=args.law, payload=args.payload, h=args.h, t_end=args.t_end, master=args.master,
                   controller=controller, environment=environment)
-    r = run(args.plant, args.controller, sc, environment_fmu=args.environment, progress=True)
+    if args.plant_interface == "me":
+        if args.environment is not None:
+            ap.error("--environment runs with the Co-Simulation plant only")
+        from .. import model_exchange
+
+        r, events = model_exchange.run(args.plant, args.controller, sc, relative_tolerance=args.rtol, progress=True)
+        print(f"{'state events':>16}: {events}")
+    else:
+        r = run(args.plant, args.controller, sc, environment_fmu=args.environment, progress=True)
     m = metrics(r)
     for key, values in m.items():
         print(f"{key:>16}: " + "  ".join(f"{v:10.4g}" for v in values))

@@ -167,32 +167,17 @@ pub const PORTS: &[Var] = &[
 
 /// The load pressures' rates, the third state derivative (the other two are omega_m and
 /// alpha_m): computed when read.
-const STATE_DERIVATIVES: &[Var] = &[real("der(p_L)", 38)
-    .joints()
-    .computed("pressure_rate()")
-    .unit("Pa/s")
-    .about("Load-pressure rate dP_L/dt = (4 beta_e/Vt)(Kq xv - Dm omega_m - Kt P_L), joint {i}")
-    .derivative_of("p_L")
-    .on_states(&["omega_m[{i}]", "p_L[{i}]"])
-    .direct(&["u[{i}]"])
-    .depends_each(&GRAVITY)
-    .depends(&[
-        "u[{i}]",
-        "theta0[{i}]",
-        "Dm",
-        "G",
-        "Gn",
-        "ng",
-        "beta_e",
-        "Vt",
-        "Kt",
-        "Kv",
-        "Cd",
-        "w",
-        "rho",
-        "Ps",
-        "u_max",
-    ])];
+#[rustfmt::skip]
+const STATE_DERIVATIVES: &[Var] = &[
+    real("der(p_L)", 38)
+        .joints().computed("pressure_rate()").unit("Pa/s")
+        .about("Load-pressure rate dP_L/dt = (4 beta_e/Vt)(Kq xv - Dm omega_m - Kt P_L), joint {i}")
+        .derivative_of("p_L")
+        .on_states(&["omega_m[{i}]", "p_L[{i}]"])
+        .direct(&["u[{i}]"])
+        .depends_each(&GRAVITY)
+        .depends(&["u[{i}]", "theta0[{i}]", "Dm", "G", "Gn", "ng", "beta_e", "Vt", "Kt", "Kv", "Cd", "w", "rho", "Ps"]),
+];
 
 const PARAMETERS: &[Var] = &[
     real("payload", 100).parameter("plant.params.payload").tunable().then("payload_changed")
