@@ -8,6 +8,7 @@ mod common;
 
 use common::{copy, vrs, Loop};
 use criterion::{criterion_group, criterion_main, Criterion};
+use hydro_pismc::fmi::FmuVariables;
 use hydro_pismc::fmus::HydraulicManipulator;
 
 fn bench(c: &mut Criterion) {
@@ -67,6 +68,38 @@ fn bench(c: &mut Criterion) {
         let mut out = [0.0; 15];
         b.iter(|| plant.get_reals(black_box(&outputs), &mut out).unwrap())
     });
+    // fmi2GetDirectionalDerivative of one seed direction (∂α/∂PL of the shoulder) and of the
+    // whole state matrix's nine columns at once (what an implicit solver's Jacobian needs).
+    let (alpha, p_l) = (
+        vrs::<HydraulicManipulator>(&["alpha_m"]),
+        vrs::<HydraulicManipulator>(&["p_L"]),
+    );
+    c.bench_function(
+        "HydraulicManipulator fmi2GetDirectionalDerivative (1 seed)",
+        |b| {
+            let mut out = [0.0; 1];
+            b.iter(|| {
+                plant
+                    .directional_derivative(black_box(&alpha[1..2]), &p_l[1..2], &[1.0], &mut out)
+                    .unwrap()
+            })
+        },
+    );
+    let (derivatives, states) = (
+        HydraulicManipulator::DERIVATIVE_REFERENCES,
+        HydraulicManipulator::STATE_REFERENCES,
+    );
+    c.bench_function(
+        "HydraulicManipulator fmi2GetDirectionalDerivative (9 x 1, per seed)",
+        |b| {
+            let mut out = [0.0; 9];
+            b.iter(|| {
+                plant
+                    .directional_derivative(black_box(derivatives), &states[..1], &[1.0], &mut out)
+                    .unwrap()
+            })
+        },
+    );
     let mut ctrl_in = copy(&ctrl);
     let (x_in, x) = (warm.coupling.ctrl_in, [0.01; 9]);
     c.bench_function("PismcController fmi2SetReal (9 inputs)", |b| {

@@ -62,6 +62,9 @@ pub struct HydraulicManipulator {
     /// the state), so that an edge located at z = 0 flips exactly the relation that crossed.
     #[serde(skip)]
     relations: Option<[bool; 15]>,
+    /// The last directional derivatives' Jacobian and its point (derived, not part of the state).
+    #[serde(skip)]
+    jacobian_cache: partials::JacobianCache,
 }
 
 /// The step's constants for these parameters, max_step and tolerance.
@@ -126,6 +129,7 @@ impl HydraulicManipulator {
     /// After a parameter (or integrator.max_step) is set: the step's constants are stale.
     fn parameters_changed(&mut self) {
         self.prepared = None;
+        self.jacobian_cache.clear();
     }
 
     /// After the payload is set. Each step rebuilds its dynamics from the parameters; the held
@@ -231,6 +235,7 @@ impl FmuModel for HydraulicManipulator {
             pose: None,
             published_load: None,
             relations: None,
+            jacobian_cache: Default::default(),
         }
     }
 
