@@ -32,7 +32,7 @@ from hydro_pismc import model_description as mdx  # noqa: E402
 
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
 STATUS_NAMES = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
-CO_SIMULATION = 1
+MODEL_EXCHANGE, CO_SIMULATION = 0, 1
 # fmi2StatusKind
 DO_STEP_STATUS, PENDING_STATUS, LAST_SUCCESSFUL_TIME, TERMINATED = range(4)
 
@@ -215,13 +215,14 @@ class Library:
         cb.componentEnvironment = env
         return cb
 
-    def instantiate(self, name: str = "instance", *, logging_on: bool = False, guid: str | None = None) -> Instance:
+    def instantiate(self, name: str = "instance", *, logging_on: bool = False, guid: str | None = None,
+                    kind: int = CO_SIMULATION) -> Instance:
         env = next(self._ids)
         self.logs[env] = []
         cb = self.callbacks(env)
         c = self.f["fmi2Instantiate"](
             name.encode(),
-            CO_SIMULATION,
+            kind,
             (self.guid if guid is None else guid).encode(),
             self.directory.as_uri().encode(),
             ctypes.byref(cb),
