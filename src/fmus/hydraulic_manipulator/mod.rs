@@ -26,6 +26,11 @@ mod partials;
 include!(concat!(env!("OUT_DIR"), "/HydraulicManipulator.rs"));
 use vars::{Io, Outputs};
 
+/// Per joint: θ against its two Table 1 limits, θ̇ against its two, the valve's pressure margin
+/// ([`FmuModel::event_indicators`]); the declaration's count.
+const EVENT_INDICATORS: usize =
+    <HydraulicManipulator as crate::fmi::FmuVariables>::EVENT_INDICATORS;
+
 /// The smallest fmi2SetupExperiment tolerance accepted: below it the embedded error estimate
 /// compares differences at the level of the arithmetic's rounding (measured in the README's
 /// tolerance table).
@@ -61,7 +66,7 @@ pub struct HydraulicManipulator {
     /// Model Exchange: each event indicator's relation z ≤ 0 at the last event (`None`: from
     /// the state), so that an edge located at z = 0 flips exactly the relation that crossed.
     #[serde(skip)]
-    relations: Option<[bool; 15]>,
+    relations: Option<[bool; EVENT_INDICATORS]>,
     /// The last directional derivatives' Jacobian and its point (derived, not part of the state).
     #[serde(skip)]
     jacobian_cache: partials::JacobianCache,
@@ -402,7 +407,7 @@ impl FmuModel for HydraulicManipulator {
         // the old side: an indicator within EDGE of zero takes its relation (z ≤ 0) to the new
         // side, the crossing the host found; every other relation follows the state.
         const EDGE: f64 = 1e-10;
-        let mut z = [0.0; 15];
+        let mut z = [0.0; EVENT_INDICATORS];
         self.event_indicators(&mut z);
         let before = self.relations.unwrap_or_else(|| z.map(|v| v <= 0.0));
         let limits = &JointLimits::TABLE_1;
@@ -413,7 +418,7 @@ impl FmuModel for HydraulicManipulator {
             2 | 3 => limits.omega_max[k % 3].max(1.0),
             _ => ps,
         };
-        let now: [bool; 15] = core::array::from_fn(|k| {
+        let now: [bool; EVENT_INDICATORS] = core::array::from_fn(|k| {
             if z[k].abs() <= EDGE * scale(k) {
                 !before[k]
             } else {
