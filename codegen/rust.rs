@@ -41,7 +41,8 @@ fn float(x: f64) -> TokenStream {
     }
 }
 
-fn table_row(s: &Scalar) -> TokenStream {
+/// One generated [`Variable`]; `slot` is its place in the `Io` block (a Real input or output).
+fn table_row(s: &Scalar, slot: Option<usize>) -> TokenStream {
     let name = &s.name;
     let vr = s.value_reference;
     let ty = value_type(s.ty);
@@ -56,7 +57,11 @@ fn table_row(s: &Scalar) -> TokenStream {
         None => quote!(None),
     };
     let (min, max) = s.range();
+    // The finite bounds: `lo <= v <= hi` is "finite and in [min, max]" in two compares.
+    let (lo, hi) = (float(min.max(-f64::MAX)), float(max.min(f64::MAX)));
     let (min, max) = (float(min), float(max));
+    let io_slot = slot.map_or(u16::MAX, |n| u16::try_from(n).expect("few ports"));
+    let checked = s.positive;
     quote! {
         Variable {
             name: #name,
@@ -68,8 +73,12 @@ fn table_row(s: &Scalar) -> TokenStream {
             start: #start,
             min: #min,
             max: #max,
+            lo: #lo,
+            hi: #hi,
             settable: Variable::settable_states(
                 Causality::#causality, Variability::#variability, Initial::#initial),
+            io_slot: #io_slot,
+            checked: #checked,
         }
     }
 }
@@ -93,7 +102,18 @@ pub fn model_code(fmu: &Fmu, scalars: &[Scalar], guid: &str) -> String {
     let id = fmu.model_identifier;
     let model = ident(id);
     let io_field = ident(fmu.io_field);
-    let rows: Vec<TokenStream> = scalars.iter().map(table_row).collect();
+    let mut next_slot = 0;
+    let rows: Vec<TokenStream> = scalars
+        .iter()
+        .map(|s| {
+            // Slots in XML order, as `io_block` numbers them.
+            let slot = matches!(s.access, Access::Io).then(|| {
+                next_slot += 1;
+                next_slot - 1
+            });
+            table_row(s, slot)
+        })
+        .collect();
     let indexed = |pick: fn(Type) -> bool| -> (usize, Vec<u16>) {
         let of: Vec<(usize, &Scalar)> = scalars
             .iter()

@@ -47,6 +47,10 @@ impl<T> OutSlot<T> for MaybeUninit<T> {
 const TIME_ULPS: f64 = 64.0;
 const TIME_STEP_FRACTION: f64 = 1e-6;
 
+/// fmi2SetReal keeps the `Io` slots of this many values from its check pass (a longer call looks
+/// the rest up again).
+const KEPT: usize = 16;
+
 /// Which FMI 2.0 interface an instance was instantiated for (fmi2Instantiate's fmuType).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interface {
@@ -307,6 +311,43 @@ impl<M: FmuModel> Instance<M> {
         M::lookup(value_type, vr).ok_or_else(|| unknown_reference::<M>(function, value_type, vr))
     }
 
+    /// The model a getter reads: the instance's, or in initialization mode what
+    /// exitInitializationMode would compute from the values set so far (FMI 2.0 §3.2.3),
+    /// computed on a copy, once until the next change. Unknown references are refused first, so
+    /// that the refusal names them rather than the preview.
+    #[inline]
+    fn readable(
+        &mut self,
+        value_type: ValueType,
+        function: &str,
+        vrs: &[u32],
+    ) -> Result<&M, Failure> {
+        self.refresh();
+        if self.state != FmiState::InitializationMode {
+            return Ok(&self.model);
+        }
+        self.preview_for(value_type, function, vrs)
+    }
+
+    /// [`Instance::readable`] in initialization mode (out of line: not the per-step path).
+    #[cold]
+    #[inline(never)]
+    fn preview_for(
+        &self,
+        value_type: ValueType,
+        function: &str,
+        vrs: &[u32],
+    ) -> Result<&M, Failure> {
+        for &vr in vrs {
+            self.lookup(value_type, vr, function)?;
+        }
+        Ok(self
+            .preview
+            .get_or_init(|| self.initialized(&Logger::silent()))
+            .as_ref()
+            .map_err(|e| format!("{function}: the initial values cannot be computed yet: {e}"))?)
+    }
+
     /// Refuses the call at the first unknown reference (the outputs are then undefined, as the
     /// standard has it for fmi2Error).
     fn get_values<T, S: OutSlot<T>>(
@@ -318,24 +359,7 @@ impl<M: FmuModel> Instance<M> {
         get: impl Fn(&M, u32) -> Option<T>,
     ) -> Result<(), Failure> {
         self.require(Call::Get, function)?;
-        self.refresh();
-        // In initialization mode the initial unknowns are what exitInitializationMode would
-        // compute from the values set so far (FMI 2.0 §3.2.3): computed on a copy, once until
-        // the next change.
-        let model = if self.state == FmiState::InitializationMode {
-            // Unknown references first, so that the refusal names them rather than the preview.
-            for &vr in vrs {
-                self.lookup(value_type, vr, function)?;
-            }
-            self.preview
-                .get_or_init(|| self.initialized(&Logger::silent()))
-                .as_ref()
-                .map_err(|e| {
-                    format!("{function}: the initial values cannot be computed yet: {e}")
-                })?
-        } else {
-            &self.model
-        };
+        let model = self.readable(value_type, function, vrs)?;
         for (o, &vr) in out.iter_mut().zip(vrs) {
             o.put(get(model, vr).ok_or_else(|| unknown_reference::<M>(function, value_type, vr))?);
         }
@@ -343,13 +367,28 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Into `f64`s, or into the C caller's output array seen as `MaybeUninit<f64>` (the ABI's
-    /// fmi2GetReal: the standard does not ask the caller to initialize it).
+    /// fmi2GetReal: the standard does not ask the caller to initialize it). An input or output
+    /// is one table load and a copy from the `Io` block; any other Real goes through the
+    /// model's getter, out of line.
     pub fn get_reals<S: OutSlot<f64>>(
         &mut self,
         vrs: &[u32],
         out: &mut [S],
     ) -> Result<(), Failure> {
-        self.get_values(ValueType::Real, "fmi2GetReal", vrs, out, real_of)
+        const F: &str = "fmi2GetReal";
+        self.require(Call::Get, F)?;
+        let model = self.readable(ValueType::Real, F, vrs)?;
+        let io = model.io();
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            o.put(match M::io_slot(vr).and_then(|slot| io.get(slot)) {
+                Some(&v) => v,
+                None => match held_real(model, vr) {
+                    Some(v) => v,
+                    None => return Err(unknown_reference::<M>(F, ValueType::Real, vr)),
+                },
+            });
+        }
+        Ok(())
     }
 
     pub fn get_integers(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), Failure> {
@@ -405,8 +444,7 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         if !vrs.is_empty() {
-            self.preview.take();
-            self.stale |= self.in_model_exchange_mode();
+            self.values_changed();
         }
         for (&vr, &value) in vrs.iter().zip(values) {
             set(&mut self.model, vr, value);
@@ -414,21 +452,86 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
+    /// fmi2SetReal: [`Instance::set_values`]'s checks and all-or-nothing write, specialised for
+    /// the per-step path. The check pass keeps the `Io` slot of each of the first [`KEPT`]
+    /// values from the variable it has loaded, so the write pass does not look them up again.
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Failure> {
-        self.set_values(
-            ValueType::Real,
-            "fmi2SetReal",
-            vrs,
-            values,
-            M::check_real,
-            set_real_of,
-        )?;
+        const F: &str = "fmi2SetReal";
+        self.require(Call::Set, F)?;
+        let n = vrs.len().min(values.len());
+        let (vrs, values) = (&vrs[..n], &values[..n]);
+        let split = n.min(KEPT);
+        let ((head_vrs, tail_vrs), (head_values, tail_values)) =
+            (vrs.split_at(split), values.split_at(split));
+        let mut slots = [Variable::NO_SLOT; KEPT];
+        for ((&vr, &value), slot) in head_vrs.iter().zip(head_values).zip(&mut slots) {
+            *slot = self.check_real_value(F, vr, value)?.io_slot;
+        }
+        for (&vr, &value) in tail_vrs.iter().zip(tail_values) {
+            self.check_real_value(F, vr, value)?;
+        }
+        if n == 0 {
+            return Ok(());
+        }
+        self.values_changed();
+        for ((&vr, &value), &slot) in head_vrs.iter().zip(head_values).zip(&slots) {
+            self.write_real(slot, vr, value);
+        }
+        for (&vr, &value) in tail_vrs.iter().zip(tail_values) {
+            let slot = M::lookup(ValueType::Real, vr).map_or(Variable::NO_SLOT, |v| v.io_slot);
+            self.write_real(slot, vr, value);
+        }
         // Outputs that depend directly on an input follow it now (a constant branch: no cost
         // for a model without direct feedthrough); in Model Exchange at the next read.
-        if M::DIRECT_FEEDTHROUGH && !vrs.is_empty() && !self.in_model_exchange_mode() {
+        if M::DIRECT_FEEDTHROUGH && !self.in_model_exchange_mode() {
             self.model.inputs_changed();
         }
         Ok(())
+    }
+
+    /// One (reference, value) pair of fmi2SetReal: known, settable now, finite and in range, and
+    /// the model's own rule (not for inputs: see `FmuModel::check_real`).
+    #[inline(always)]
+    fn check_real_value(
+        &self,
+        function: &str,
+        vr: u32,
+        value: f64,
+    ) -> Result<&'static Variable, Failure> {
+        let var = self.lookup(ValueType::Real, vr, function)?;
+        if !var.settable_in(self.state) {
+            return Err(not_settable(function, var, self.state));
+        }
+        if !var.in_range(value) {
+            return Err(refused(function, var.range_error(value)));
+        }
+        if var.checked && var.causality != Causality::Input {
+            if let Err(e) = self.model.check_real(vr, value) {
+                return Err(refused(function, e));
+            }
+        }
+        Ok(var)
+    }
+
+    /// Writes a checked Real: into its `Io` slot, or through the model's setter.
+    #[inline(always)]
+    fn write_real(&mut self, slot: u16, vr: u32, value: f64) {
+        match self.model.io_mut().get_mut(usize::from(slot)) {
+            Some(v) => *v = value,
+            None => self.model.set_real(vr, value),
+        }
+    }
+
+    /// After a set call wrote values: the initialization's preview is out of date, and in Model
+    /// Exchange the derived values are (until the next read).
+    #[inline]
+    fn values_changed(&mut self) {
+        if self.preview.get().is_some() {
+            self.preview.take();
+        }
+        if self.in_model_exchange_mode() {
+            self.stale = true;
+        }
     }
 
     pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Failure> {
@@ -519,9 +622,16 @@ impl<M: FmuModel> Instance<M> {
     #[inline]
     fn refresh(&mut self) {
         if self.stale {
-            self.model.refresh();
-            self.stale = false;
+            self.refresh_now();
         }
+    }
+
+    /// Out of line: a Co-Simulation instance never gets here, and inlined it would weigh on every
+    /// getter's registers and stack frame.
+    #[inline(never)]
+    fn refresh_now(&mut self) {
+        self.model.refresh();
+        self.stale = false;
     }
 
     /// A count the caller passes against the model's: refused unless equal.
@@ -784,10 +894,17 @@ impl From<bool> for Number {
 /// A Real's value: from the `Io` block for an input or output, else from the model's getter.
 #[inline]
 fn real_of<M: FmuModel>(model: &M, vr: u32) -> Option<f64> {
-    match M::io_slot(vr) {
-        Some(slot) => model.io().get(slot).copied(),
+    match M::io_slot(vr).and_then(|slot| model.io().get(slot)) {
+        Some(&v) => Some(v),
         None => model.get_real(vr),
     }
+}
+
+/// fmi2GetReal of a Real outside the `Io` block (parameters, locals), through the model's getter.
+/// Out of line, so that the copy loop keeps its pointers in registers.
+#[inline(never)]
+fn held_real<M: FmuModel>(model: &M, vr: u32) -> Option<f64> {
+    model.get_real(vr)
 }
 
 /// Writes a Real that the layer has checked: into the `Io` block, or through the model's setter.

@@ -28,8 +28,18 @@ pub struct Variable {
     /// Bounds from the XML (or the type's range); a value outside is rejected.
     pub min: f64,
     pub max: f64,
+    /// [min, max] with its infinite ends replaced by ±f64::MAX: `lo <= v <= hi` holds exactly
+    /// when v is finite and inside [min, max] (NaN fails both compares), so the per-value test
+    /// of fmi2SetXXX is two compares.
+    pub lo: f64,
+    pub hi: f64,
     /// [`Variable::settable_states`] of this variable's causality, variability and initial.
     pub settable: u8,
+    /// The slot in the model's `Io` block of a Real input or output ([`Variable::NO_SLOT`] for
+    /// every other variable): fmi2SetReal keeps it from its check pass for the write.
+    pub io_slot: u16,
+    /// A declared rule beyond [min, max] (`positive`) that `FmuVariables::check_real` tests.
+    pub checked: bool,
 }
 
 /// The bit of `state` in [`Variable::settable`].
@@ -38,6 +48,9 @@ const fn state_bit(state: FmiState) -> u8 {
 }
 
 impl Variable {
+    /// [`Variable::io_slot`] of a variable outside the `Io` block.
+    pub const NO_SLOT: u16 = u16::MAX;
+
     /// May `fmi2SetXXX` write this variable in `state`? (FMI 2.0 §2.2.7 and §4.2.4.)
     #[inline]
     pub fn settable_in(&self, state: FmiState) -> bool {
@@ -82,10 +95,11 @@ impl Variable {
         }
     }
 
-    /// [`Variable::check_range`] as a test, for the per-value path of fmi2SetXXX.
+    /// [`Variable::check_range`] as a test, for the per-value path of fmi2SetXXX: finite and in
+    /// [min, max], by the finite bounds.
     #[inline]
     pub fn in_range(&self, value: f64) -> bool {
-        value.is_finite() && value >= self.min && value <= self.max
+        value >= self.lo && value <= self.hi
     }
 
     /// Why `value` is refused (it is not finite or outside [min, max]).
@@ -144,7 +158,11 @@ mod tests {
             start: Some(0.0),
             min: f64::NEG_INFINITY,
             max: f64::INFINITY,
+            lo: -f64::MAX,
+            hi: f64::MAX,
             settable: Variable::settable_states(c, v, i),
+            io_slot: Variable::NO_SLOT,
+            checked: false,
         };
         [
             FmiState::Instantiated,
