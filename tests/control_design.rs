@@ -99,3 +99,28 @@ fn feedforward_reproduces_the_desired_trajectory_derivative() {
         );
     }
 }
+
+/// The design's matrices have exact zeros between the waist and the other joints (M12 = M13 =
+/// 0), so the sample's products skip them: the same values as the dense products.
+#[test]
+fn waist_decoupled_products_equal_the_dense_ones() {
+    let p = PlantParams::default();
+    for goal in [[0.3, -0.4, 0.8], [1.0, 0.2, -1.1], [-0.5, 1.2, 0.3]] {
+        let mv = SepticMove {
+            goal,
+            ..SepticMove::default()
+        };
+        let d = nominal_design(&p, &mv);
+        assert!(d.waist_decoupled, "goal {goal:?}");
+        for k in 0..20 {
+            let v = |i: usize| ((k * 9 + i) as f64 * 0.7351).sin() * 10f64.powi(i as i32 % 4 - 1);
+            let z = State9::from_fn(|i, _| v(i));
+            let jerk = Vector3::new(v(3), v(5), v(7));
+            assert_eq!(d.integral_rate_times(&z), d.integral_rate * z);
+            assert_eq!(
+                d.feedforward(&z, &jerk),
+                d.b3_inv * (jerk - d.nominal.a3 * z)
+            );
+        }
+    }
+}

@@ -36,6 +36,21 @@ pub struct PismcDesign {
     pub cb_inv: Matrix3<f64>,
     /// C Ā + C B̄ K (3×9): the integral term's rate.
     pub integral_rate: SMatrix<f64, 3, 9>,
+    /// A₃, B₃⁻¹, (C B̄)⁻¹ and the integral rate have exact zeros between the waist and the other
+    /// two joints (M12 = M13 = 0 make them so): the sample's products skip them, with the same
+    /// sums as the dense products (a zero term added is exact). Not serialized: a decoded design
+    /// takes the dense products until it is derived again.
+    #[serde(skip)]
+    pub waist_decoupled: bool,
+}
+
+/// Row 0 reads only the waist's columns, rows 1 and 2 only the other joints'.
+fn decoupled_3x9(m: &SMatrix<f64, 3, 9>) -> bool {
+    (3..9).all(|j| m[(0, j)] == 0.0) && (1..3).all(|i| (0..3).all(|j| m[(i, j)] == 0.0))
+}
+
+fn decoupled_3x3(m: &Matrix3<f64>) -> bool {
+    [m[(0, 1)], m[(0, 2)], m[(1, 0)], m[(2, 0)]] == [0.0; 4]
 }
 
 impl PismcDesign {
@@ -55,6 +70,10 @@ impl PismcDesign {
         let cb_inv = cb.try_inverse()?;
         // C only reads the θ̈m entries, whose rows in Ā + B̄K are A₃ + B₃K = A_des.
         let integral_rate = Matrix3::from_diagonal(&c) * (nominal.a3 + nominal.b3 * k);
+        let waist_decoupled = decoupled_3x9(&nominal.a3)
+            && decoupled_3x9(&integral_rate)
+            && decoupled_3x3(&b3_inv)
+            && decoupled_3x3(&cb_inv);
         Some(PismcDesign {
             nominal,
             b3_inv,
@@ -63,7 +82,47 @@ impl PismcDesign {
             cb,
             cb_inv,
             integral_rate,
+            waist_decoupled,
         })
+    }
+
+    /// `m v` for one of this design's 3×9 matrices, skipping the waist's zeros when it can. The
+    /// terms are summed in the dense product's order (column by column), so the result is the
+    /// same.
+    #[inline(always)]
+    fn times9(&self, m: &SMatrix<f64, 3, 9>, v: &State9) -> Vector3<f64> {
+        if !self.waist_decoupled {
+            return m * v;
+        }
+        let mut waist = m[(0, 0)] * v[0];
+        waist += m[(0, 1)] * v[1];
+        waist += m[(0, 2)] * v[2];
+        // Rows 1 and 2 together, column by column (adjacent in the column-major storage).
+        let (mut y1, mut y2) = (m[(1, 3)] * v[3], m[(2, 3)] * v[3]);
+        for j in 4..9 {
+            y1 += m[(1, j)] * v[j];
+            y2 += m[(2, j)] * v[j];
+        }
+        Vector3::new(waist, y1, y2)
+    }
+
+    /// `m v` for one of this design's 3×3 matrices, as [`PismcDesign::times9`].
+    #[inline(always)]
+    fn times3(&self, m: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+        if !self.waist_decoupled {
+            return m * v;
+        }
+        Vector3::new(
+            m[(0, 0)] * v[0],
+            m[(1, 1)] * v[1] + m[(1, 2)] * v[2],
+            m[(2, 1)] * v[1] + m[(2, 2)] * v[2],
+        )
+    }
+
+    /// The integral term's rate times the error: (C Ā + C B̄ K) Z.
+    #[inline(always)]
+    pub fn integral_rate_times(&self, z: &State9) -> Vector3<f64> {
+        self.times9(&self.integral_rate, z)
     }
 
     /// C Z for the 3×9 C of this design.
@@ -73,7 +132,7 @@ impl PismcDesign {
 
     /// Ω = B₃⁻¹ (θ⃛md − A₃ X_d): the feedforward with Ẋ_d = Ā X_d + B̄ Ω (assumption c).
     pub fn feedforward(&self, x_d: &State9, jerk_m: &Vector3<f64>) -> Vector3<f64> {
-        self.b3_inv * (jerk_m - self.nominal.a3 * x_d)
+        self.times3(&self.b3_inv, &(jerk_m - self.times9(&self.nominal.a3, x_d)))
     }
 }
 
@@ -126,13 +185,13 @@ pub fn pismc_sample(
             sigma[i] / (sigma[i].abs() + tuning.delta0[i] + tuning.delta1[i] * position_error)
         }
     });
-    let u_sw = -(design.cb_inv * s) * rho;
+    let u_sw = -design.times3(&design.cb_inv, &s) * rho;
     let scale = match tuning.limit {
         Limit::DirectionPreserving => switching_scale(&omega, &u_sw, tuning.u_max),
         Limit::PerComponent => 1.0,
     };
     let u = (omega + u_sw * scale).map(|v| v.clamp(-tuning.u_max, tuning.u_max));
-    *xi += design.integral_rate * z * h;
+    *xi += design.integral_rate_times(&z) * h;
     PismcOutput { u, sigma }
 }
 

@@ -225,7 +225,7 @@ impl PismcController {
                 .ok_or_else(|| format!("the prediction model is singular at t = {time}"))?;
             if self.law != Law::Ijc {
                 let x_d = desired_state_scaled(&r.theta, &r.omega, &r.alpha, design.inv_ng);
-                xi += design.pismc.integral_rate * (x - x_d) * h;
+                xi += design.pismc.integral_rate_times(&(x - x_d)) * h;
             }
             let r_next = self.reference_ahead(design, time, h, &r);
             self.command(design, &x_next, &r_next, &mut xi, 0.0)
