@@ -109,6 +109,14 @@ fn unknown_reference<M: FmuModel>(function: &str, value_type: ValueType, vr: u32
 
 #[cold]
 #[inline(never)]
+fn illegal_call(function: &str, state: FmiState) -> Failure {
+    Failure::error(format!(
+        "{function}: illegal call sequence: not allowed in state {state:?}"
+    ))
+}
+
+#[cold]
+#[inline(never)]
 fn not_settable(function: &str, var: &Variable, state: FmiState) -> Failure {
     Failure::error(format!(
         "{function}: {} ({:?}, {:?}) cannot be set in state {state:?}",
@@ -168,14 +176,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// The one place the state machine is enforced.
+    #[inline]
     pub fn require(&self, call: Call, function: &str) -> Result<(), Failure> {
         if allowed(call, self.state) {
             Ok(())
         } else {
-            Err(Failure::error(format!(
-                "{function}: illegal call sequence: not allowed in state {:?}",
-                self.state
-            )))
+            Err(illegal_call(function, self.state))
         }
     }
 
@@ -558,7 +564,13 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn do_step(&mut self, current_point: f64, h: f64) -> Result<Status, Failure> {
         self.require(Call::DoStep, "fmi2DoStep")?;
-        let tolerance = (TIME_ULPS * ulp(self.time)).max(TIME_STEP_FRACTION * self.last_step);
+        // The larger of the two tolerances by a compare (both are finite: `f64::max`'s NaN
+        // handling is not needed).
+        let (of_time, of_step) = (
+            TIME_ULPS * ulp(self.time),
+            TIME_STEP_FRACTION * self.last_step,
+        );
+        let tolerance = if of_time > of_step { of_time } else { of_step };
         if !current_point.is_finite() || (current_point - self.time).abs() > tolerance {
             return Err(format!(
                 "fmi2DoStep: currentCommunicationPoint = {current_point} is not the instance's time {}",
@@ -566,7 +578,8 @@ impl<M: FmuModel> Instance<M> {
             )
             .into());
         }
-        if !h.is_finite() || h <= 0.0 {
+        // Positive and finite in two compares (NaN fails the first).
+        if !(h > 0.0 && h <= f64::MAX) {
             return Err(format!(
                 "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
             )
