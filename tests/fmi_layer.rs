@@ -101,6 +101,34 @@ fn refused_values_change_nothing_even_in_a_batch() {
     );
 }
 
+/// fmi2SetReal memorises the references of a call it checked in full (`SetMemo`): a call that
+/// repeats them is still refused for a bad value, by name, and one that changes a reference
+/// takes the full check again.
+#[test]
+fn a_repeated_call_is_checked_as_fully_as_the_first() {
+    let mut i = initialized();
+    run_steps(&mut i, 3, 1e-4);
+    let u = [vr("u[1]"), vr("u[2]"), vr("u[3]")];
+    let before = fingerprint(&i);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let e = i.set_reals(&u, &[1.0, bad, 0.0]).unwrap_err();
+        assert!(e.message.contains("u[2]"), "{}", e.message);
+    }
+    let e = i.set_reals(&[u[0], u[1], 9999], &[0.0; 3]).unwrap_err();
+    assert!(e.message.contains("9999"), "{}", e.message);
+    let e = i
+        .set_reals(&[u[0], u[1], vr("theta[1]")], &[0.0; 3])
+        .unwrap_err();
+    assert!(e.message.contains("theta[1]"), "{}", e.message);
+    assert_eq!(before, fingerprint(&i));
+    i.set_reals(&u, &[0.5, -0.5, 0.25]).unwrap();
+    let mut out = [0.0; 3];
+    i.get_reals(&u, &mut out).unwrap();
+    assert_eq!(out, [0.5, -0.5, 0.25]);
+    i.terminate().unwrap();
+    assert!(i.set_reals(&u, &[0.0; 3]).is_err());
+}
+
 #[test]
 fn out_of_range_parameters_are_refused_by_name() {
     let mut i = Instance::<P>::new(Logger::silent());

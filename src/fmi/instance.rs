@@ -86,6 +86,51 @@ pub struct Instance<M: FmuModel> {
     /// Model Exchange: the time, a continuous state or an input changed since the model last
     /// brought its derived values up to date ([`FmuModel::refresh`], at the next read).
     stale: bool,
+    /// What the last fmi2SetReal call found about its references (see [`SetMemo`]).
+    set_memo: SetMemo,
+}
+
+/// The references of the last fmi2SetReal call whose variables all live in the `Io` block and
+/// have no rule beyond [min, max], as its check pass resolved them, in the state it ran in: a
+/// master passes the same references every step. A call with the same references in the same
+/// state is known, settable and slotted as that one was, since the variable table is a
+/// constant; only each value's range is tested (against the memo's finite bounds, the same
+/// test as [`Variable::in_range`]). Any other call takes the full check pass.
+#[derive(Clone, Copy)]
+struct SetMemo {
+    /// `None` before the first memorised call.
+    state: Option<FmiState>,
+    len: usize,
+    vrs: [u32; KEPT],
+    slots: [u16; KEPT],
+    lo: [f64; KEPT],
+    hi: [f64; KEPT],
+}
+
+impl SetMemo {
+    const EMPTY: SetMemo = SetMemo {
+        state: None,
+        len: 0,
+        vrs: [0; KEPT],
+        slots: [Variable::NO_SLOT; KEPT],
+        lo: [0.0; KEPT],
+        hi: [0.0; KEPT],
+    };
+
+    /// Does this call repeat the memorised references in the memorised state, with every value
+    /// finite and in its range? (No early exit: a few compares per value.)
+    #[inline]
+    fn admits(&self, state: FmiState, vrs: &[u32], values: &[f64]) -> bool {
+        if self.state != Some(state) || vrs.len() != self.len || vrs.len() > KEPT {
+            return false;
+        }
+        let mut ok = true;
+        for i in 0..vrs.len().min(KEPT) {
+            let v = values[i];
+            ok &= (vrs[i] == self.vrs[i]) & (v >= self.lo[i]) & (v <= self.hi[i]);
+        }
+        ok
+    }
 }
 
 /// The spacing of doubles at `t` (an ulp).
@@ -151,6 +196,7 @@ impl<M: FmuModel> Instance<M> {
             last_step: 0.0,
             preview: OnceCell::new(),
             stale: false,
+            set_memo: SetMemo::EMPTY,
         }
     }
 
@@ -465,32 +511,63 @@ impl<M: FmuModel> Instance<M> {
         const F: &str = "fmi2SetReal";
         self.require(Call::Set, F)?;
         let n = vrs.len().min(values.len());
-        let (vrs, values) = (&vrs[..n], &values[..n]);
-        let split = n.min(KEPT);
-        let ((head_vrs, tail_vrs), (head_values, tail_values)) =
-            (vrs.split_at(split), values.split_at(split));
-        let mut slots = [Variable::NO_SLOT; KEPT];
-        for ((&vr, &value), slot) in head_vrs.iter().zip(head_values).zip(&mut slots) {
-            *slot = self.check_real_value(F, vr, value)?.io_slot;
-        }
-        for (&vr, &value) in tail_vrs.iter().zip(tail_values) {
-            self.check_real_value(F, vr, value)?;
-        }
         if n == 0 {
             return Ok(());
         }
-        self.values_changed();
-        for ((&vr, &value), &slot) in head_vrs.iter().zip(head_values).zip(&slots) {
-            self.write_real(slot, vr, value);
-        }
-        for (&vr, &value) in tail_vrs.iter().zip(tail_values) {
-            let slot = M::lookup(ValueType::Real, vr).map_or(Variable::NO_SLOT, |v| v.io_slot);
-            self.write_real(slot, vr, value);
+        let (vrs, values) = (&vrs[..n], &values[..n]);
+        if self.set_memo.admits(self.state, vrs, values) {
+            self.values_changed();
+            let slots = &self.set_memo.slots;
+            for ((&vr, &value), &slot) in vrs.iter().zip(values).zip(slots) {
+                write_real(&mut self.model, slot, vr, value);
+            }
+        } else {
+            self.set_reals_checked(vrs, values)?;
         }
         // Outputs that depend directly on an input follow it now (a constant branch: no cost
         // for a model without direct feedthrough); in Model Exchange at the next read.
         if M::DIRECT_FEEDTHROUGH && !self.in_model_exchange_mode() {
             self.model.inputs_changed();
+        }
+        Ok(())
+    }
+
+    /// fmi2SetReal's full check pass, then the write; the references are memorised for the next
+    /// call when they qualify ([`SetMemo`]).
+    #[inline(never)]
+    fn set_reals_checked(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Failure> {
+        const F: &str = "fmi2SetReal";
+        let n = vrs.len();
+        let split = n.min(KEPT);
+        let ((head_vrs, tail_vrs), (head_values, tail_values)) =
+            (vrs.split_at(split), values.split_at(split));
+        let mut memo = SetMemo {
+            state: Some(self.state),
+            len: n,
+            ..SetMemo::EMPTY
+        };
+        let mut memorable = n <= KEPT;
+        for (i, (&vr, &value)) in head_vrs.iter().zip(head_values).enumerate() {
+            let var = self.check_real_value(F, vr, value)?;
+            memorable &= var.io_slot != Variable::NO_SLOT && !var.checked;
+            memo.vrs[i] = vr;
+            memo.slots[i] = var.io_slot;
+            memo.lo[i] = var.lo;
+            memo.hi[i] = var.hi;
+        }
+        for (&vr, &value) in tail_vrs.iter().zip(tail_values) {
+            self.check_real_value(F, vr, value)?;
+        }
+        self.values_changed();
+        for ((&vr, &value), &slot) in head_vrs.iter().zip(head_values).zip(&memo.slots) {
+            write_real(&mut self.model, slot, vr, value);
+        }
+        for (&vr, &value) in tail_vrs.iter().zip(tail_values) {
+            let slot = M::lookup(ValueType::Real, vr).map_or(Variable::NO_SLOT, |v| v.io_slot);
+            write_real(&mut self.model, slot, vr, value);
+        }
+        if memorable {
+            self.set_memo = memo;
         }
         Ok(())
     }
@@ -517,15 +594,6 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         Ok(var)
-    }
-
-    /// Writes a checked Real: into its `Io` slot, or through the model's setter.
-    #[inline(always)]
-    fn write_real(&mut self, slot: u16, vr: u32, value: f64) {
-        match self.model.io_mut().get_mut(usize::from(slot)) {
-            Some(v) => *v = value,
-            None => self.model.set_real(vr, value),
-        }
     }
 
     /// After a set call wrote values: the initialization's preview is out of date, and in Model
@@ -910,6 +978,15 @@ fn real_of<M: FmuModel>(model: &M, vr: u32) -> Option<f64> {
     match M::io_slot(vr).and_then(|slot| model.io().get(slot)) {
         Some(&v) => Some(v),
         None => model.get_real(vr),
+    }
+}
+
+/// Writes a checked Real: into its `Io` slot, or through the model's setter.
+#[inline(always)]
+fn write_real<M: FmuModel>(model: &mut M, slot: u16, vr: u32, value: f64) {
+    match model.io_mut().get_mut(usize::from(slot)) {
+        Some(v) => *v = value,
+        None => model.set_real(vr, value),
     }
 }
 
