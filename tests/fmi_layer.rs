@@ -103,7 +103,7 @@ fn refused_values_change_nothing_even_in_a_batch() {
 
 /// fmi2SetReal memorises the references of a call it checked in full (`SetMemo`): a call that
 /// repeats them is still refused for a bad value, by name, and one that changes a reference
-/// takes the full check again.
+/// takes the full check again. fmi2GetReal's memorised run (`GetMemo`) likewise.
 #[test]
 fn a_repeated_call_is_checked_as_fully_as_the_first() {
     let mut i = initialized();
@@ -121,10 +121,18 @@ fn a_repeated_call_is_checked_as_fully_as_the_first() {
         .unwrap_err();
     assert!(e.message.contains("theta[1]"), "{}", e.message);
     assert_eq!(before, fingerprint(&i));
-    i.set_reals(&u, &[0.5, -0.5, 0.25]).unwrap();
+    // fmi2GetReal memorises a run of the Io block the same way: a repeated read sees new values,
+    // and a changed reference is looked up again.
     let mut out = [0.0; 3];
-    i.get_reals(&u, &mut out).unwrap();
-    assert_eq!(out, [0.5, -0.5, 0.25]);
+    for x in [0.5, -0.25] {
+        i.set_reals(&u, &[x, -x, 2.0 * x]).unwrap();
+        i.get_reals(&u, &mut out).unwrap();
+        assert_eq!(out, [x, -x, 2.0 * x]);
+    }
+    let e = i.get_reals(&[u[0], u[1], 9999], &mut out).unwrap_err();
+    assert!(e.message.contains("9999"), "{}", e.message);
+    i.get_reals(&[u[2], u[1], u[0]], &mut out).unwrap();
+    assert_eq!(out, [-0.5, 0.25, -0.25]);
     i.terminate().unwrap();
     assert!(i.set_reals(&u, &[0.0; 3]).is_err());
 }

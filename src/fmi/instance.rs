@@ -88,6 +88,40 @@ pub struct Instance<M: FmuModel> {
     stale: bool,
     /// What the last fmi2SetReal call found about its references (see [`SetMemo`]).
     set_memo: SetMemo,
+    /// The last fmi2GetReal call's references when they were one run of the `Io` block.
+    get_memo: GetMemo,
+}
+
+/// References that are consecutive slots of the `Io` block, `base..base + len` (an array's
+/// elements usually are): a call that repeats them copies the run. The variable table is a
+/// constant, so what one call found holds for every later one.
+#[derive(Clone, Copy)]
+struct GetMemo {
+    /// 0: nothing memorised.
+    len: usize,
+    vrs: [u32; KEPT],
+    base: usize,
+}
+
+impl GetMemo {
+    const EMPTY: GetMemo = GetMemo {
+        len: 0,
+        vrs: [0; KEPT],
+        base: 0,
+    };
+
+    /// The memorised references, exactly? (No early exit.)
+    #[inline]
+    fn admits(&self, vrs: &[u32]) -> bool {
+        if vrs.len() != self.len || self.len == 0 || vrs.len() > KEPT {
+            return false;
+        }
+        let mut same = true;
+        for (a, b) in vrs.iter().zip(&self.vrs) {
+            same &= a == b;
+        }
+        same
+    }
 }
 
 /// The references of the last fmi2SetReal call whose variables all live in the `Io` block and
@@ -197,6 +231,7 @@ impl<M: FmuModel> Instance<M> {
             preview: OnceCell::new(),
             stale: false,
             set_memo: SetMemo::EMPTY,
+            get_memo: GetMemo::EMPTY,
         }
     }
 
@@ -429,16 +464,47 @@ impl<M: FmuModel> Instance<M> {
     ) -> Result<(), Failure> {
         const F: &str = "fmi2GetReal";
         self.require(Call::Get, F)?;
-        let model = self.readable(ValueType::Real, F, vrs)?;
+        self.refresh();
+        let model = if self.state == FmiState::InitializationMode {
+            self.preview_for(ValueType::Real, F, vrs)?
+        } else {
+            &self.model
+        };
         let io = model.io();
-        for (o, &vr) in out.iter_mut().zip(vrs) {
-            o.put(match M::io_slot(vr).and_then(|slot| io.get(slot)) {
+        let n = vrs.len().min(out.len());
+        if self.get_memo.admits(&vrs[..n]) {
+            if let Some(run) = io.get(self.get_memo.base..self.get_memo.base + n) {
+                for (o, &v) in out.iter_mut().zip(run) {
+                    o.put(v);
+                }
+                return Ok(());
+            }
+        }
+        // One value at a time, noting whether the references are one run of the Io block.
+        let mut memo = GetMemo {
+            len: n,
+            ..GetMemo::EMPTY
+        };
+        let mut run = n <= KEPT;
+        for (i, (o, &vr)) in out.iter_mut().zip(vrs).enumerate() {
+            let slot = M::io_slot(vr);
+            o.put(match slot.and_then(|slot| io.get(slot)) {
                 Some(&v) => v,
                 None => match held_real(model, vr) {
                     Some(v) => v,
                     None => return Err(unknown_reference::<M>(F, ValueType::Real, vr)),
                 },
             });
+            if run {
+                if i == 0 {
+                    memo.base = slot.unwrap_or(usize::MAX);
+                }
+                run = slot == Some(memo.base.wrapping_add(i));
+                memo.vrs[i] = vr;
+            }
+        }
+        if run && n > 0 {
+            self.get_memo = memo;
         }
         Ok(())
     }
