@@ -42,7 +42,8 @@ fn float(x: f64) -> TokenStream {
 }
 
 /// One generated [`Variable`]; `slot` is its place in the `Io` block (a Real input or output).
-fn table_row(s: &Scalar, slot: Option<usize>) -> TokenStream {
+/// `feeds_output`: an output depends directly on this input.
+fn table_row(s: &Scalar, slot: Option<usize>, feeds_output: bool) -> TokenStream {
     let name = &s.name;
     let vr = s.value_reference;
     let ty = value_type(s.ty);
@@ -79,6 +80,7 @@ fn table_row(s: &Scalar, slot: Option<usize>) -> TokenStream {
                 Causality::#causality, Variability::#variability, Initial::#initial),
             io_slot: #io_slot,
             checked: #checked,
+            feeds_output: #feeds_output,
         }
     }
 }
@@ -102,6 +104,12 @@ pub fn model_code(fmu: &Fmu, scalars: &[Scalar], guid: &str) -> String {
     let id = fmu.model_identifier;
     let model = ident(id);
     let io_field = ident(fmu.io_field);
+    // The inputs some output depends on directly (ModelStructure/Outputs).
+    let feeding: Vec<&str> = scalars
+        .iter()
+        .filter(|s| s.causality == Causality::Output)
+        .flat_map(|s| s.direct.iter().map(String::as_str))
+        .collect();
     let mut next_slot = 0;
     let rows: Vec<TokenStream> = scalars
         .iter()
@@ -111,7 +119,8 @@ pub fn model_code(fmu: &Fmu, scalars: &[Scalar], guid: &str) -> String {
                 next_slot += 1;
                 next_slot - 1
             });
-            table_row(s, slot)
+            let feeds = s.causality == Causality::Input && feeding.contains(&s.name.as_str());
+            table_row(s, slot, feeds)
         })
         .collect();
     let indexed = |pick: fn(Type) -> bool| -> (usize, Vec<u16>) {

@@ -139,6 +139,8 @@ struct SetMemo {
     slots: [u16; KEPT],
     lo: [f64; KEPT],
     hi: [f64; KEPT],
+    /// One of them feeds an output directly (`Variable::feeds_output`).
+    feeds: bool,
 }
 
 impl SetMemo {
@@ -149,6 +151,7 @@ impl SetMemo {
         slots: [Variable::NO_SLOT; KEPT],
         lo: [0.0; KEPT],
         hi: [0.0; KEPT],
+        feeds: false,
     };
 
     /// Does this call repeat the memorised references in the memorised state, with every value
@@ -581,27 +584,28 @@ impl<M: FmuModel> Instance<M> {
             return Ok(());
         }
         let (vrs, values) = (&vrs[..n], &values[..n]);
-        if self.set_memo.admits(self.state, vrs, values) {
+        let feeds = if self.set_memo.admits(self.state, vrs, values) {
             self.values_changed();
             let slots = &self.set_memo.slots;
             for ((&vr, &value), &slot) in vrs.iter().zip(values).zip(slots) {
                 write_real(&mut self.model, slot, vr, value);
             }
+            self.set_memo.feeds
         } else {
-            self.set_reals_checked(vrs, values)?;
-        }
-        // Outputs that depend directly on an input follow it now (a constant branch: no cost
-        // for a model without direct feedthrough); in Model Exchange at the next read.
-        if M::DIRECT_FEEDTHROUGH && !self.in_model_exchange_mode() {
+            self.set_reals_checked(vrs, values)?
+        };
+        // Outputs that depend directly on a written input follow it now (a constant branch: no
+        // cost for a model without direct feedthrough); in Model Exchange at the next read.
+        if M::DIRECT_FEEDTHROUGH && feeds && !self.in_model_exchange_mode() {
             self.model.inputs_changed();
         }
         Ok(())
     }
 
     /// fmi2SetReal's full check pass, then the write; the references are memorised for the next
-    /// call when they qualify ([`SetMemo`]).
+    /// call when they qualify ([`SetMemo`]). Whether a written input feeds an output directly.
     #[inline(never)]
-    fn set_reals_checked(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Failure> {
+    fn set_reals_checked(&mut self, vrs: &[u32], values: &[f64]) -> Result<bool, Failure> {
         const F: &str = "fmi2SetReal";
         let n = vrs.len();
         let split = n.min(KEPT);
@@ -616,13 +620,14 @@ impl<M: FmuModel> Instance<M> {
         for (i, (&vr, &value)) in head_vrs.iter().zip(head_values).enumerate() {
             let var = self.check_real_value(F, vr, value)?;
             memorable &= var.io_slot != Variable::NO_SLOT && !var.checked;
+            memo.feeds |= var.feeds_output;
             memo.vrs[i] = vr;
             memo.slots[i] = var.io_slot;
             memo.lo[i] = var.lo;
             memo.hi[i] = var.hi;
         }
         for (&vr, &value) in tail_vrs.iter().zip(tail_values) {
-            self.check_real_value(F, vr, value)?;
+            memo.feeds |= self.check_real_value(F, vr, value)?.feeds_output;
         }
         self.values_changed();
         for ((&vr, &value), &slot) in head_vrs.iter().zip(head_values).zip(&memo.slots) {
@@ -635,7 +640,7 @@ impl<M: FmuModel> Instance<M> {
         if memorable {
             self.set_memo = memo;
         }
-        Ok(())
+        Ok(memo.feeds)
     }
 
     /// One (reference, value) pair of fmi2SetReal: known, settable now, finite and in range, and

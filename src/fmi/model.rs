@@ -18,7 +18,8 @@ pub trait FmuVariables {
     /// Every variable, in the XML's order.
     const VARIABLES: &'static [Variable];
     /// Does an output depend directly on an input (ModelStructure/Outputs)? Then the layer calls
-    /// [`FmuModel::inputs_changed`] after every fmi2SetReal.
+    /// [`FmuModel::inputs_changed`] after every fmi2SetReal that writes such an input
+    /// ([`Variable::feeds_output`]).
     const DIRECT_FEEDTHROUGH: bool;
     /// Model Exchange is offered too (the XML's `<ModelExchange>`; the model implements the
     /// Model Exchange methods of [`FmuModel`]).
@@ -68,9 +69,10 @@ pub trait FmuModel: FmuVariables + Clone + Send + Serialize + DeserializeOwned +
     /// setters, so what `new` puts in a declared field is never seen.
     fn new() -> Self;
 
-    /// After fmi2SetReal wrote values, for a model with direct feedthrough
-    /// ([`FmuVariables::DIRECT_FEEDTHROUGH`]): bring the outputs that depend directly on the
-    /// inputs up to date, so that the next fmi2GetReal sees them.
+    /// After fmi2SetReal wrote an input that an output depends on directly (declared with
+    /// `direct`: [`FmuVariables::DIRECT_FEEDTHROUGH`], [`Variable::feeds_output`]): bring those
+    /// outputs up to date, so that the next fmi2GetReal sees them. Not called for a call that
+    /// wrote only other variables.
     fn inputs_changed(&mut self) {}
 
     /// At fmi2ExitInitializationMode: validate the parameter set as a whole and compute the

@@ -40,6 +40,9 @@ pub struct Variable {
     pub io_slot: u16,
     /// A declared rule beyond [min, max] (`positive`) that `FmuVariables::check_real` tests.
     pub checked: bool,
+    /// An input some output depends on directly (ModelStructure/Outputs): setting it calls
+    /// `FmuModel::inputs_changed`.
+    pub feeds_output: bool,
 }
 
 /// The bit of `state` in [`Variable::settable`].
@@ -163,6 +166,7 @@ mod tests {
             settable: Variable::settable_states(c, v, i),
             io_slot: Variable::NO_SLOT,
             checked: false,
+            feeds_output: false,
         };
         [
             FmiState::Instantiated,
