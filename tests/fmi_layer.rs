@@ -482,3 +482,34 @@ fn the_controller_outputs_after_initialization_are_its_sample_at_the_start() {
     assert_eq!(at_init, after_step);
     assert!(at_init[..3].iter().all(|u| *u != 0.0), "{at_init:?}");
 }
+
+/// Model Exchange through the memorised set and get paths: an input set in event mode and again
+/// in continuous-time mode (another state: the full check runs) marks the derived values stale,
+/// and the derivatives follow it; setting the same value again gives the same bits.
+#[test]
+fn model_exchange_inputs_follow_through_the_memorised_paths() {
+    use hydro_pismc::fmi::instance::Interface;
+    let mut i = Instance::<P>::of(Interface::ModelExchange, Logger::silent());
+    i.setup_experiment(None, 0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    assert_eq!(i.state(), FmiState::EventMode);
+    let u = [vr("u[1]"), vr("u[2]"), vr("u[3]")];
+    let nx = <P as FmuVariables>::STATE_REFERENCES.len();
+    let derivatives = |i: &mut Instance<P>, values: [f64; 3]| {
+        i.set_reals(&u, &values).unwrap();
+        let mut dx = vec![0.0; nx];
+        i.get_derivatives(&mut dx).unwrap();
+        let mut back = [0.0; 3];
+        i.get_reals(&u, &mut back).unwrap();
+        assert_eq!(back, values);
+        dx.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    };
+    let a = derivatives(&mut i, [1.0, -2.0, 0.5]);
+    assert_eq!(a, derivatives(&mut i, [1.0, -2.0, 0.5]));
+    i.enter_continuous_time_mode().unwrap();
+    let b = derivatives(&mut i, [-1.0, 2.0, 0.0]);
+    assert_ne!(a, b);
+    assert_eq!(a, derivatives(&mut i, [1.0, -2.0, 0.5]));
+    assert!(i.set_reals(&u, &[f64::NAN, 0.0, 0.0]).is_err());
+}
