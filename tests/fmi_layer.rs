@@ -101,6 +101,42 @@ fn refused_values_change_nothing_even_in_a_batch() {
     );
 }
 
+/// fmi2SetReal memorises the references of a call it checked in full (`SetMemo`): a call that
+/// repeats them is still refused for a bad value, by name, and one that changes a reference
+/// takes the full check again. fmi2GetReal's memorised run (`GetMemo`) likewise.
+#[test]
+fn a_repeated_call_is_checked_as_fully_as_the_first() {
+    let mut i = initialized();
+    run_steps(&mut i, 3, 1e-4);
+    let u = [vr("u[1]"), vr("u[2]"), vr("u[3]")];
+    let before = fingerprint(&i);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let e = i.set_reals(&u, &[1.0, bad, 0.0]).unwrap_err();
+        assert!(e.message.contains("u[2]"), "{}", e.message);
+    }
+    let e = i.set_reals(&[u[0], u[1], 9999], &[0.0; 3]).unwrap_err();
+    assert!(e.message.contains("9999"), "{}", e.message);
+    let e = i
+        .set_reals(&[u[0], u[1], vr("theta[1]")], &[0.0; 3])
+        .unwrap_err();
+    assert!(e.message.contains("theta[1]"), "{}", e.message);
+    assert_eq!(before, fingerprint(&i));
+    // fmi2GetReal memorises a run of the Io block the same way: a repeated read sees new values,
+    // and a changed reference is looked up again.
+    let mut out = [0.0; 3];
+    for x in [0.5, -0.25] {
+        i.set_reals(&u, &[x, -x, 2.0 * x]).unwrap();
+        i.get_reals(&u, &mut out).unwrap();
+        assert_eq!(out, [x, -x, 2.0 * x]);
+    }
+    let e = i.get_reals(&[u[0], u[1], 9999], &mut out).unwrap_err();
+    assert!(e.message.contains("9999"), "{}", e.message);
+    i.get_reals(&[u[2], u[1], u[0]], &mut out).unwrap();
+    assert_eq!(out, [-0.5, 0.25, -0.25]);
+    i.terminate().unwrap();
+    assert!(i.set_reals(&u, &[0.0; 3]).is_err());
+}
+
 #[test]
 fn out_of_range_parameters_are_refused_by_name() {
     let mut i = Instance::<P>::new(Logger::silent());
@@ -445,4 +481,35 @@ fn the_controller_outputs_after_initialization_are_its_sample_at_the_start() {
     c.get_reals(&outputs, &mut after_step).unwrap();
     assert_eq!(at_init, after_step);
     assert!(at_init[..3].iter().all(|u| *u != 0.0), "{at_init:?}");
+}
+
+/// Model Exchange through the memorised set and get paths: an input set in event mode and again
+/// in continuous-time mode (another state: the full check runs) marks the derived values stale,
+/// and the derivatives follow it; setting the same value again gives the same bits.
+#[test]
+fn model_exchange_inputs_follow_through_the_memorised_paths() {
+    use hydro_pismc::fmi::instance::Interface;
+    let mut i = Instance::<P>::of(Interface::ModelExchange, Logger::silent());
+    i.setup_experiment(None, 0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    assert_eq!(i.state(), FmiState::EventMode);
+    let u = [vr("u[1]"), vr("u[2]"), vr("u[3]")];
+    let nx = <P as FmuVariables>::STATE_REFERENCES.len();
+    let derivatives = |i: &mut Instance<P>, values: [f64; 3]| {
+        i.set_reals(&u, &values).unwrap();
+        let mut dx = vec![0.0; nx];
+        i.get_derivatives(&mut dx).unwrap();
+        let mut back = [0.0; 3];
+        i.get_reals(&u, &mut back).unwrap();
+        assert_eq!(back, values);
+        dx.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
+    };
+    let a = derivatives(&mut i, [1.0, -2.0, 0.5]);
+    assert_eq!(a, derivatives(&mut i, [1.0, -2.0, 0.5]));
+    i.enter_continuous_time_mode().unwrap();
+    let b = derivatives(&mut i, [-1.0, 2.0, 0.0]);
+    assert_ne!(a, b);
+    assert_eq!(a, derivatives(&mut i, [1.0, -2.0, 0.5]));
+    assert!(i.set_reals(&u, &[f64::NAN, 0.0, 0.0]).is_err());
 }

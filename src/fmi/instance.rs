@@ -47,6 +47,10 @@ impl<T> OutSlot<T> for MaybeUninit<T> {
 const TIME_ULPS: f64 = 64.0;
 const TIME_STEP_FRACTION: f64 = 1e-6;
 
+/// fmi2SetReal keeps the `Io` slots of this many values from its check pass (a longer call looks
+/// the rest up again).
+const KEPT: usize = 16;
+
 /// Which FMI 2.0 interface an instance was instantiated for (fmi2Instantiate's fmuType).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Interface {
@@ -82,6 +86,88 @@ pub struct Instance<M: FmuModel> {
     /// Model Exchange: the time, a continuous state or an input changed since the model last
     /// brought its derived values up to date ([`FmuModel::refresh`], at the next read).
     stale: bool,
+    /// What the last fmi2SetReal call found about its references (see [`SetMemo`]).
+    set_memo: SetMemo,
+    /// The last fmi2GetReal call's references when they were one run of the `Io` block.
+    get_memo: GetMemo,
+}
+
+/// References that are consecutive slots of the `Io` block, `base..base + len` (an array's
+/// elements usually are): a call that repeats them copies the run. The variable table is a
+/// constant, so what one call found holds for every later one.
+#[derive(Clone, Copy)]
+struct GetMemo {
+    /// 0: nothing memorised.
+    len: usize,
+    vrs: [u32; KEPT],
+    base: usize,
+}
+
+impl GetMemo {
+    const EMPTY: GetMemo = GetMemo {
+        len: 0,
+        vrs: [0; KEPT],
+        base: 0,
+    };
+
+    /// The memorised references, exactly? (No early exit.)
+    #[inline]
+    fn admits(&self, vrs: &[u32]) -> bool {
+        if vrs.len() != self.len || self.len == 0 || vrs.len() > KEPT {
+            return false;
+        }
+        let mut same = true;
+        for (a, b) in vrs.iter().zip(&self.vrs) {
+            same &= a == b;
+        }
+        same
+    }
+}
+
+/// The references of the last fmi2SetReal call whose variables all live in the `Io` block and
+/// have no rule beyond [min, max], as its check pass resolved them, in the state it ran in: a
+/// master passes the same references every step. A call with the same references in the same
+/// state is known, settable and slotted as that one was, since the variable table is a
+/// constant; only each value's range is tested (against the memo's finite bounds, the same
+/// test as [`Variable::in_range`]). Any other call takes the full check pass.
+#[derive(Clone, Copy)]
+struct SetMemo {
+    /// `None` before the first memorised call.
+    state: Option<FmiState>,
+    len: usize,
+    vrs: [u32; KEPT],
+    slots: [u16; KEPT],
+    lo: [f64; KEPT],
+    hi: [f64; KEPT],
+    /// One of them feeds an output directly (`Variable::feeds_output`).
+    feeds: bool,
+}
+
+impl SetMemo {
+    const EMPTY: SetMemo = SetMemo {
+        state: None,
+        len: 0,
+        vrs: [0; KEPT],
+        slots: [Variable::NO_SLOT; KEPT],
+        lo: [0.0; KEPT],
+        hi: [0.0; KEPT],
+        feeds: false,
+    };
+
+    /// Does this call repeat the memorised references in the memorised state, with every value
+    /// finite and in its range? (No early exit: a few compares per value.)
+    #[inline]
+    fn admits(&self, state: FmiState, vrs: &[u32], values: &[f64]) -> bool {
+        if self.state != Some(state) || vrs.len() != self.len || vrs.len() > KEPT {
+            return false;
+        }
+        let mut ok = true;
+        for i in 0..vrs.len().min(KEPT) {
+            let v = values[i];
+            ok &= (vrs[i] == self.vrs[i]) & (v >= self.lo[i]) & (v <= self.hi[i]);
+        }
+        ok
+    }
 }
 
 /// The spacing of doubles at `t` (an ulp).
@@ -100,6 +186,22 @@ fn unknown_reference<M: FmuModel>(function: &str, value_type: ValueType, vr: u32
     Failure::error(format!(
         "{function}: unknown value reference {vr} (no {value_type:?} variable of {} has it)",
         M::MODEL_IDENTIFIER
+    ))
+}
+
+#[cold]
+#[inline(never)]
+fn illegal_call(function: &str, state: FmiState) -> Failure {
+    Failure::error(format!(
+        "{function}: illegal call sequence: not allowed in state {state:?}"
+    ))
+}
+
+#[cold]
+#[inline(never)]
+fn wrong_interface(function: &str, interface: Interface) -> Failure {
+    Failure::error(format!(
+        "{function}: illegal call sequence: not a function of {interface:?} (this instance's fmuType)"
     ))
 }
 
@@ -139,6 +241,8 @@ impl<M: FmuModel> Instance<M> {
             last_step: 0.0,
             preview: OnceCell::new(),
             stale: false,
+            set_memo: SetMemo::EMPTY,
+            get_memo: GetMemo::EMPTY,
         }
     }
 
@@ -164,21 +268,16 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// The one place the state machine is enforced: the call's interface, then the table.
+    #[inline]
     pub fn require(&self, call: Call, function: &str) -> Result<(), Failure> {
         let me = self.interface == Interface::ModelExchange;
         if call.model_exchange().is_some_and(|of_me| of_me != me) {
-            return Err(Failure::error(format!(
-                "{function}: illegal call sequence: not a function of {:?} (this instance's fmuType)",
-                self.interface
-            )));
+            return Err(wrong_interface(function, self.interface));
         }
         if allowed(call, self.state) {
             Ok(())
         } else {
-            Err(Failure::error(format!(
-                "{function}: illegal call sequence: not allowed in state {:?}",
-                self.state
-            )))
+            Err(illegal_call(function, self.state))
         }
     }
 
@@ -314,6 +413,43 @@ impl<M: FmuModel> Instance<M> {
         M::lookup(value_type, vr).ok_or_else(|| unknown_reference::<M>(function, value_type, vr))
     }
 
+    /// The model a getter reads: the instance's, or in initialization mode what
+    /// exitInitializationMode would compute from the values set so far (FMI 2.0 §3.2.3),
+    /// computed on a copy, once until the next change. Unknown references are refused first, so
+    /// that the refusal names them rather than the preview.
+    #[inline]
+    fn readable(
+        &mut self,
+        value_type: ValueType,
+        function: &str,
+        vrs: &[u32],
+    ) -> Result<&M, Failure> {
+        self.refresh();
+        if self.state != FmiState::InitializationMode {
+            return Ok(&self.model);
+        }
+        self.preview_for(value_type, function, vrs)
+    }
+
+    /// [`Instance::readable`] in initialization mode (out of line: not the per-step path).
+    #[cold]
+    #[inline(never)]
+    fn preview_for(
+        &self,
+        value_type: ValueType,
+        function: &str,
+        vrs: &[u32],
+    ) -> Result<&M, Failure> {
+        for &vr in vrs {
+            self.lookup(value_type, vr, function)?;
+        }
+        Ok(self
+            .preview
+            .get_or_init(|| self.initialized(&Logger::silent()))
+            .as_ref()
+            .map_err(|e| format!("{function}: the initial values cannot be computed yet: {e}"))?)
+    }
+
     /// Refuses the call at the first unknown reference (the outputs are then undefined, as the
     /// standard has it for fmi2Error).
     fn get_values<T, S: OutSlot<T>>(
@@ -325,24 +461,7 @@ impl<M: FmuModel> Instance<M> {
         get: impl Fn(&M, u32) -> Option<T>,
     ) -> Result<(), Failure> {
         self.require(Call::Get, function)?;
-        self.refresh();
-        // In initialization mode the initial unknowns are what exitInitializationMode would
-        // compute from the values set so far (FMI 2.0 §3.2.3): computed on a copy, once until
-        // the next change.
-        let model = if self.state == FmiState::InitializationMode {
-            // Unknown references first, so that the refusal names them rather than the preview.
-            for &vr in vrs {
-                self.lookup(value_type, vr, function)?;
-            }
-            self.preview
-                .get_or_init(|| self.initialized(&Logger::silent()))
-                .as_ref()
-                .map_err(|e| {
-                    format!("{function}: the initial values cannot be computed yet: {e}")
-                })?
-        } else {
-            &self.model
-        };
+        let model = self.readable(value_type, function, vrs)?;
         for (o, &vr) in out.iter_mut().zip(vrs) {
             o.put(get(model, vr).ok_or_else(|| unknown_reference::<M>(function, value_type, vr))?);
         }
@@ -350,13 +469,59 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Into `f64`s, or into the C caller's output array seen as `MaybeUninit<f64>` (the ABI's
-    /// fmi2GetReal: the standard does not ask the caller to initialize it).
+    /// fmi2GetReal: the standard does not ask the caller to initialize it). An input or output
+    /// is one table load and a copy from the `Io` block; any other Real goes through the
+    /// model's getter, out of line.
     pub fn get_reals<S: OutSlot<f64>>(
         &mut self,
         vrs: &[u32],
         out: &mut [S],
     ) -> Result<(), Failure> {
-        self.get_values(ValueType::Real, "fmi2GetReal", vrs, out, real_of)
+        const F: &str = "fmi2GetReal";
+        self.require(Call::Get, F)?;
+        self.refresh();
+        let model = if self.state == FmiState::InitializationMode {
+            self.preview_for(ValueType::Real, F, vrs)?
+        } else {
+            &self.model
+        };
+        let io = model.io();
+        let n = vrs.len().min(out.len());
+        if self.get_memo.admits(&vrs[..n]) {
+            if let Some(run) = io.get(self.get_memo.base..self.get_memo.base + n) {
+                for (o, &v) in out.iter_mut().zip(run) {
+                    o.put(v);
+                }
+                return Ok(());
+            }
+        }
+        // One value at a time, noting whether the references are one run of the Io block.
+        let mut memo = GetMemo {
+            len: n,
+            ..GetMemo::EMPTY
+        };
+        let mut run = n <= KEPT;
+        for (i, (o, &vr)) in out.iter_mut().zip(vrs).enumerate() {
+            let slot = M::io_slot(vr);
+            o.put(match slot.and_then(|slot| io.get(slot)) {
+                Some(&v) => v,
+                None => match held_real(model, vr) {
+                    Some(v) => v,
+                    None => return Err(unknown_reference::<M>(F, ValueType::Real, vr)),
+                },
+            });
+            if run {
+                if i == 0 {
+                    memo.base = slot.unwrap_or(usize::MAX);
+                }
+                run = slot == Some(memo.base.wrapping_add(i));
+                memo.vrs[i] = vr;
+            }
+        }
+        if run && n > 0 {
+            self.get_memo = memo;
+        }
+        Ok(())
     }
 
     pub fn get_integers(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), Failure> {
@@ -412,8 +577,7 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         if !vrs.is_empty() {
-            self.preview.take();
-            self.stale |= self.in_model_exchange_mode();
+            self.values_changed();
         }
         for (&vr, &value) in vrs.iter().zip(values) {
             set(&mut self.model, vr, value);
@@ -421,21 +585,110 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
+    /// fmi2SetReal: [`Instance::set_values`]'s checks and all-or-nothing write, specialised for
+    /// the per-step path. The check pass keeps the `Io` slot of each of the first [`KEPT`]
+    /// values from the variable it has loaded, so the write pass does not look them up again.
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Failure> {
-        self.set_values(
-            ValueType::Real,
-            "fmi2SetReal",
-            vrs,
-            values,
-            M::check_real,
-            set_real_of,
-        )?;
-        // Outputs that depend directly on an input follow it now (a constant branch: no cost
-        // for a model without direct feedthrough); in Model Exchange at the next read.
-        if M::DIRECT_FEEDTHROUGH && !vrs.is_empty() && !self.in_model_exchange_mode() {
+        const F: &str = "fmi2SetReal";
+        self.require(Call::Set, F)?;
+        let n = vrs.len().min(values.len());
+        if n == 0 {
+            return Ok(());
+        }
+        let (vrs, values) = (&vrs[..n], &values[..n]);
+        let feeds = if self.set_memo.admits(self.state, vrs, values) {
+            self.values_changed();
+            let slots = &self.set_memo.slots;
+            for ((&vr, &value), &slot) in vrs.iter().zip(values).zip(slots) {
+                write_real(&mut self.model, slot, vr, value);
+            }
+            self.set_memo.feeds
+        } else {
+            self.set_reals_checked(vrs, values)?
+        };
+        // Outputs that depend directly on a written input follow it now (a constant branch: no
+        // cost for a model without direct feedthrough); in Model Exchange at the next read.
+        if M::DIRECT_FEEDTHROUGH && feeds && !self.in_model_exchange_mode() {
             self.model.inputs_changed();
         }
         Ok(())
+    }
+
+    /// fmi2SetReal's full check pass, then the write; the references are memorised for the next
+    /// call when they qualify ([`SetMemo`]). Whether a written input feeds an output directly.
+    #[inline(never)]
+    fn set_reals_checked(&mut self, vrs: &[u32], values: &[f64]) -> Result<bool, Failure> {
+        const F: &str = "fmi2SetReal";
+        let n = vrs.len();
+        let split = n.min(KEPT);
+        let ((head_vrs, tail_vrs), (head_values, tail_values)) =
+            (vrs.split_at(split), values.split_at(split));
+        let mut memo = SetMemo {
+            state: Some(self.state),
+            len: n,
+            ..SetMemo::EMPTY
+        };
+        let mut memorable = n <= KEPT;
+        for (i, (&vr, &value)) in head_vrs.iter().zip(head_values).enumerate() {
+            let var = self.check_real_value(F, vr, value)?;
+            memorable &= var.io_slot != Variable::NO_SLOT && !var.checked;
+            memo.feeds |= var.feeds_output;
+            memo.vrs[i] = vr;
+            memo.slots[i] = var.io_slot;
+            memo.lo[i] = var.lo;
+            memo.hi[i] = var.hi;
+        }
+        for (&vr, &value) in tail_vrs.iter().zip(tail_values) {
+            memo.feeds |= self.check_real_value(F, vr, value)?.feeds_output;
+        }
+        self.values_changed();
+        for ((&vr, &value), &slot) in head_vrs.iter().zip(head_values).zip(&memo.slots) {
+            write_real(&mut self.model, slot, vr, value);
+        }
+        for (&vr, &value) in tail_vrs.iter().zip(tail_values) {
+            let slot = M::lookup(ValueType::Real, vr).map_or(Variable::NO_SLOT, |v| v.io_slot);
+            write_real(&mut self.model, slot, vr, value);
+        }
+        if memorable {
+            self.set_memo = memo;
+        }
+        Ok(memo.feeds)
+    }
+
+    /// One (reference, value) pair of fmi2SetReal: known, settable now, finite and in range, and
+    /// the model's own rule (not for inputs: see `FmuModel::check_real`).
+    #[inline(always)]
+    fn check_real_value(
+        &self,
+        function: &str,
+        vr: u32,
+        value: f64,
+    ) -> Result<&'static Variable, Failure> {
+        let var = self.lookup(ValueType::Real, vr, function)?;
+        if !var.settable_in(self.state) {
+            return Err(not_settable(function, var, self.state));
+        }
+        if !var.in_range(value) {
+            return Err(refused(function, var.range_error(value)));
+        }
+        if var.checked && var.causality != Causality::Input {
+            if let Err(e) = self.model.check_real(vr, value) {
+                return Err(refused(function, e));
+            }
+        }
+        Ok(var)
+    }
+
+    /// After a set call wrote values: the initialization's preview is out of date, and in Model
+    /// Exchange the derived values are (until the next read).
+    #[inline]
+    fn values_changed(&mut self) {
+        if self.preview.get().is_some() {
+            self.preview.take();
+        }
+        if self.in_model_exchange_mode() {
+            self.stale = true;
+        }
     }
 
     pub fn set_integers(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), Failure> {
@@ -462,7 +715,13 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn do_step(&mut self, current_point: f64, h: f64) -> Result<Status, Failure> {
         self.require(Call::DoStep, "fmi2DoStep")?;
-        let tolerance = (TIME_ULPS * ulp(self.time)).max(TIME_STEP_FRACTION * self.last_step);
+        // The larger of the two tolerances by a compare (both are finite: `f64::max`'s NaN
+        // handling is not needed).
+        let (of_time, of_step) = (
+            TIME_ULPS * ulp(self.time),
+            TIME_STEP_FRACTION * self.last_step,
+        );
+        let tolerance = if of_time > of_step { of_time } else { of_step };
         if !current_point.is_finite() || (current_point - self.time).abs() > tolerance {
             return Err(format!(
                 "fmi2DoStep: currentCommunicationPoint = {current_point} is not the instance's time {}",
@@ -470,7 +729,8 @@ impl<M: FmuModel> Instance<M> {
             )
             .into());
         }
-        if !h.is_finite() || h <= 0.0 {
+        // Positive and finite in two compares (NaN fails the first).
+        if !(h > 0.0 && h <= f64::MAX) {
             return Err(format!(
                 "fmi2DoStep: communicationStepSize = {h} must be positive and finite"
             )
@@ -526,9 +786,16 @@ impl<M: FmuModel> Instance<M> {
     #[inline]
     fn refresh(&mut self) {
         if self.stale {
-            self.model.refresh();
-            self.stale = false;
+            self.refresh_now();
         }
+    }
+
+    /// Out of line: a Co-Simulation instance never gets here, and inlined it would weigh on every
+    /// getter's registers and stack frame.
+    #[inline(never)]
+    fn refresh_now(&mut self) {
+        self.model.refresh();
+        self.stale = false;
     }
 
     /// A count the caller passes against the model's: refused unless equal.
@@ -791,10 +1058,26 @@ impl From<bool> for Number {
 /// A Real's value: from the `Io` block for an input or output, else from the model's getter.
 #[inline]
 fn real_of<M: FmuModel>(model: &M, vr: u32) -> Option<f64> {
-    match M::io_slot(vr) {
-        Some(slot) => model.io().get(slot).copied(),
+    match M::io_slot(vr).and_then(|slot| model.io().get(slot)) {
+        Some(&v) => Some(v),
         None => model.get_real(vr),
     }
+}
+
+/// Writes a checked Real: into its `Io` slot, or through the model's setter.
+#[inline(always)]
+fn write_real<M: FmuModel>(model: &mut M, slot: u16, vr: u32, value: f64) {
+    match model.io_mut().get_mut(usize::from(slot)) {
+        Some(v) => *v = value,
+        None => model.set_real(vr, value),
+    }
+}
+
+/// fmi2GetReal of a Real outside the `Io` block (parameters, locals), through the model's getter.
+/// Out of line, so that the copy loop keeps its pointers in registers.
+#[inline(never)]
+fn held_real<M: FmuModel>(model: &M, vr: u32) -> Option<f64> {
+    model.get_real(vr)
 }
 
 /// Writes a Real that the layer has checked: into the `Io` block, or through the model's setter.
