@@ -1,9 +1,10 @@
 """Instructions per closed-loop step, per plant doStep and per controller doStep, counted by
 callgrind (valgrind): counts that this machine's timing noise does not move.
 
-Runs ``examples/step_instructions.rs`` (the MODEL.md §8 closed loop through the FMI layer) for
-two numbers of steps and divides the differences by the difference in steps, which cancels
-start-up and initialization. Needs valgrind (``apt install valgrind``).
+Runs ``examples/step_instructions.rs`` (the MODEL.md §8 closed loop through the FMI layer,
+in-process) for two numbers of steps and divides the differences by the difference in steps,
+which cancels start-up and initialization; then the native runner over the packaged FMUs (the
+same loop through the C ABI and the `fmi` crate, what an importer pays) for two run lengths. Needs valgrind (``apt install valgrind``).
 
     hydro-pismc instructions [--steps 2000 6000]
 """
@@ -71,6 +72,27 @@ def per_step(steps: tuple[int, int]) -> dict[str, float]:
     return {k: (b[k] - a[k]) / (steps[1] - steps[0]) for k in a}
 
 
+def native_runner_per_step(t_ends: tuple[float, float] = (0.1, 0.3), h: float = 1e-4) -> float:
+    """Instructions per closed-loop step of the native runner over the packaged FMUs (dist/):
+    the same loop through the C ABI and the `fmi` crate, as an importer pays it (the difference
+    of two run lengths cancels unzipping and initialization)."""
+    subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "hydro_pismc_runner"], cwd=ROOT, check=True)
+    target = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")
+    runner = target / "release" / "hydro-pismc-run"
+    totals = []
+    for t_end in t_ends:
+        with tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp) / "callgrind.out"
+            proc = subprocess.run(
+                ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", str(runner), "--payload", "10",
+                 "--t-end", str(t_end)], cwd=ROOT, check=True, capture_output=True, text=True)
+        m = re.search(r"Collected : (\d+)", proc.stderr)
+        if not m:
+            raise RuntimeError("callgrind printed no total")
+        totals.append(int(m.group(1)))
+    return (totals[1] - totals[0]) / (round(t_ends[1] / h) - round(t_ends[0] / h))
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--steps", type=int, nargs=2, default=(2000, 6000), metavar=("N1", "N2"))
@@ -80,8 +102,9 @@ def main(argv: list[str] | None = None) -> int:
         print("valgrind not found: apt install valgrind", file=sys.stderr)
         return 2
     figures = per_step(tuple(args.steps))
+    figures["closed-loop step, native runner over the C ABI"] = native_runner_per_step()
     for k, v in figures.items():
-        print(f"{k:>20}: {v:8.1f} instructions")
+        print(f"{k:>48}: {v:8.1f} instructions")
     if args.json:
         args.json.write_text(json.dumps(figures, indent=2) + "\n")
     return 0
