@@ -22,6 +22,8 @@ pub struct Scalar {
     pub unit: Option<&'static str>,
     pub display_unit: Option<&'static str>,
     pub description: String,
+    /// The description of the whole array (`{i}` read as `i`): the FMI 3.0 twin's.
+    pub array_description: String,
     /// The array's name and this element's 0-based index (`None` for a scalar).
     pub base: &'static str,
     pub index: Option<usize>,
@@ -189,6 +191,7 @@ fn push(
             unit: v.unit,
             display_unit: v.display_unit,
             description: describe(v, description_prefix, &fill(v.description)),
+            array_description: describe(v, description_prefix, &v.description.replace("{i}", "i")),
             base: v.name,
             index,
             access: v.access,

@@ -16,8 +16,8 @@ pub struct Package {
     pub license: &'static str,
 }
 
-const AUTHOR: &str = "hydro-pismc";
-const COPYRIGHT: &str = "Copyright 2026 hydro-pismc";
+pub const AUTHOR: &str = "hydro-pismc";
+pub const COPYRIGHT: &str = "Copyright 2026 hydro-pismc";
 
 /// The capabilities of the FMI layer for Model Exchange (with `providesDirectionalDerivative`).
 const MODEL_EXCHANGE: &[(&str, &str)] = &[
@@ -64,11 +64,11 @@ pub fn model_description(
     (write(fmu, scalars, units, package, &guid), guid)
 }
 
-fn real(x: f64) -> String {
+pub fn real(x: f64) -> String {
     format!("{x:?}")
 }
 
-fn causality(c: Causality) -> &'static str {
+pub fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -79,7 +79,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -89,7 +89,7 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-fn initial(i: Initial) -> &'static str {
+pub fn initial(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",
@@ -100,7 +100,7 @@ fn initial(i: Initial) -> &'static str {
 
 /// Elements and attributes through quick-xml (indentation); writing to a Vec cannot fail, so
 /// the results are unwrapped.
-struct Xml(Writer<Vec<u8>>);
+pub struct Xml(pub Writer<Vec<u8>>);
 
 /// An element with its attribute values escaped for double quotes: `&`, `<`, `>` and `"`, the
 /// apostrophes of the descriptions kept readable.
@@ -117,15 +117,15 @@ fn element<'a>(name: &'a str, attrs: &[(&'a str, &str)]) -> BytesStart<'a> {
 }
 
 impl Xml {
-    fn open(&mut self, name: &str, attrs: &[(&str, &str)]) {
+    pub fn open(&mut self, name: &str, attrs: &[(&str, &str)]) {
         let e = element(name, attrs);
         self.0.write_event(Event::Start(e)).expect("write to Vec");
     }
-    fn empty(&mut self, name: &str, attrs: &[(&str, &str)]) {
+    pub fn empty(&mut self, name: &str, attrs: &[(&str, &str)]) {
         let e = element(name, attrs);
         self.0.write_event(Event::Empty(e)).expect("write to Vec");
     }
-    fn close(&mut self, name: &str) {
+    pub fn close(&mut self, name: &str) {
         self.0
             .write_event(Event::End(BytesEnd::new(name)))
             .expect("write to Vec");

@@ -446,3 +446,20 @@ pub struct Unit {
     /// `(name, factor)`.
     pub display: &'static [(&'static str, f64)],
 }
+
+/// What an FMI 3.0 description declares beyond the variables above, the same for every FMU: the
+/// FMI 3.0 twin of a description is written from the same declaration (`codegen/xml3.rs`), its
+/// arrays (`len > 0`) become one variable each at the value reference of element 1.
+pub mod fmi3 {
+    /// FMI 3.0 requires exactly one independent variable: the instance's time (a Float64 the FMI
+    /// 3.0 layer answers itself; not a variable of the FMI 2.0 description).
+    pub const TIME: (&str, u32) = ("time", 0);
+    /// FMI 3.0 declares the event indicators as a variable (`ModelStructure/EventIndicator`),
+    /// where FMI 2.0 only counts them: one local Float64 array of `event_indicators` elements at
+    /// this value reference, in an FMU with Model Exchange.
+    pub const EVENT_INDICATORS: (&str, u32) = ("event_indicators", 299);
+    /// The Integer of an [`super::Enumeration`] stays an FMI 3.0 `Int32` with the items' range
+    /// (its items in the description), as in FMI 2.0: one access path (fmi3GetInt32) for both
+    /// twins and every importer, where an FMI 3.0 `Enumeration` would travel as Int64.
+    pub const ENUMERATION_TYPE: &str = "Int32";
+}

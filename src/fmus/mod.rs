@@ -25,3 +25,6 @@ include!(concat!(env!("OUT_DIR"), "/plant_parameters.rs"));
 
 // `MODEL_DESCRIPTIONS`: every FMU's generated XML, by build.rs.
 include!(concat!(env!("OUT_DIR"), "/model_descriptions.rs"));
+
+// `MODEL_DESCRIPTIONS_FMI3`: every FMU's generated FMI 3.0 XML and instantiation token.
+include!(concat!(env!("OUT_DIR"), "/fmi3_model_descriptions.rs"));
