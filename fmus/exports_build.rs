@@ -9,8 +9,16 @@
 //!   bytes. The exports: rustc's .def file, from which the linker wrapper fmus/mingw-link.sh
 //!   (.cargo/config.toml) removes fmi-sys's importer-side `callback_log`.
 //! - Mach-O (darwin64) and anything else: rustc's own export list; the packager checks the result.
+//!
+//! With the crate's `fmi3` feature the binary is the FMU's FMI 3.0 twin (`export_fmu3!`) and its
+//! ELF export list is exports3.map (the 75 fmi3 functions).
 fn main() {
-    let map = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../exports.map");
+    let list = if std::env::var_os("CARGO_FEATURE_FMI3").is_some() {
+        "../exports3.map"
+    } else {
+        "../exports.map"
+    };
+    let map = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(list);
     println!("cargo:rerun-if-changed={}", map.display());
     let os = std::env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
     let env = std::env::var("CARGO_CFG_TARGET_ENV").unwrap_or_default();

@@ -76,7 +76,9 @@ fn each_description_carries_its_model_s_guid() {
 /// each carries its model's instantiation token.
 #[test]
 fn committed_fmi3_model_descriptions_are_the_generated_ones() {
-    use hydro_pismc::fmus::MODEL_DESCRIPTIONS_FMI3;
+    use hydro_pismc::fmi::fmi3::Fmi3Variables;
+    use hydro_pismc::fmus::pass_through::{PassThroughController, PassThroughPlant};
+    use hydro_pismc::fmus::{HydraulicManipulator, PismcController, MODEL_DESCRIPTIONS_FMI3};
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("modelDescription")
         .join("fmi3");
@@ -117,4 +119,27 @@ fn committed_fmi3_model_descriptions_are_the_generated_ones() {
         .collect();
     expected.sort();
     assert_eq!(files, expected);
+    let tokens = [
+        (
+            HydraulicManipulator::MODEL_DESCRIPTION,
+            HydraulicManipulator::INSTANTIATION_TOKEN,
+        ),
+        (
+            PismcController::MODEL_DESCRIPTION,
+            PismcController::INSTANTIATION_TOKEN,
+        ),
+        (
+            PassThroughPlant::MODEL_DESCRIPTION,
+            PassThroughPlant::INSTANTIATION_TOKEN,
+        ),
+        (
+            PassThroughController::MODEL_DESCRIPTION,
+            PassThroughController::INSTANTIATION_TOKEN,
+        ),
+    ];
+    for (xml, token) in tokens {
+        assert!(MODEL_DESCRIPTIONS_FMI3
+            .iter()
+            .any(|(_, x, t)| *x == xml && *t == token));
+    }
 }

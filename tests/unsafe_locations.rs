@@ -11,7 +11,12 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The files with `unsafe`, as the README lists them (here sorted).
-const UNSAFE_FILES: [&str; 3] = ["benches/batches.rs", "src/fmi/abi.rs", "src/fmi/logging.rs"];
+const UNSAFE_FILES: [&str; 4] = [
+    "benches/batches.rs",
+    "src/fmi/abi.rs",
+    "src/fmi/abi3.rs",
+    "src/fmi/logging.rs",
+];
 
 /// Physics and control: plain Rust, no `unsafe` at all.
 const SAFE_DIRS: [&str; 2] = ["src/plant", "src/control"];
@@ -328,6 +333,11 @@ fn crates_with_unsafe_deny_the_lints() {
     assert!(
         abi.contains("#[cfg(test)]\nmod export_fmu_linted {"),
         "src/fmi/abi.rs no longer expands export_fmu! for the lints"
+    );
+    let abi3 = read("src/fmi/abi3.rs");
+    assert!(
+        abi3.contains("#[cfg(test)]\nmod export_fmu3_linted {"),
+        "src/fmi/abi3.rs no longer expands export_fmu3! for the lints"
     );
 }
 

@@ -81,6 +81,8 @@ impl Message {
 #[derive(Clone)]
 pub struct Logger {
     callback: fmi2CallbackLogger,
+    /// An FMI 3.0 instance's `logMessage` (then `callback` is `None`).
+    callback3: fmi_sys::fmi3::fmi3LogMessageCallback,
     environment: fmi2ComponentEnvironment,
     instance_name: CString,
     enabled: u8,
@@ -104,12 +106,25 @@ impl Logger {
     ) -> Self {
         let mut logger = Logger {
             callback,
+            callback3: None,
             environment,
             instance_name: to_c_string(instance_name),
             enabled: ALWAYS_ON,
             warned: Cell::new(false),
         };
         logger.set_all(logging_on);
+        logger
+    }
+
+    /// The logger of an FMI 3.0 instance: its host's `logMessage` (NULL: nothing is logged).
+    pub fn new3(
+        callback: fmi_sys::fmi3::fmi3LogMessageCallback,
+        environment: fmi_sys::fmi3::fmi3InstanceEnvironment,
+        instance_name: &str,
+        logging_on: bool,
+    ) -> Self {
+        let mut logger = Logger::new(None, environment, instance_name, logging_on);
+        logger.callback3 = callback;
         logger
     }
 
@@ -181,6 +196,9 @@ impl Logger {
         if !self.is_enabled(category) {
             return;
         }
+        if self.callback3.is_some() {
+            return self.emit3(status, category, text);
+        }
         let Some(callback) = self.callback else {
             return;
         };
@@ -206,6 +224,37 @@ impl Logger {
                 status,
                 category.as_ptr(),
                 format.as_ptr(),
+            );
+        }
+        CALLBACK_DEPTH.with(|d| d.set(depth));
+    }
+}
+
+impl Logger {
+    /// [`Logger::emit`] through FMI 3.0's `logMessage`: the message is plain text (no format,
+    /// no variable references to escape), the instance is the environment's.
+    fn emit3(&self, status: fmi2Status, category: Category, text: &str) {
+        let Some(callback) = self.callback3 else {
+            return;
+        };
+        let depth = CALLBACK_DEPTH.with(Cell::get);
+        if depth >= MAX_CALLBACK_DEPTH {
+            return;
+        }
+        let message = to_c_string(text);
+        let category = to_c_string(category.name());
+        CALLBACK_DEPTH.with(|d| d.set(depth + 1));
+        // SAFETY: `callback` is the host's `fmi3LogMessageCallback` from fmi3InstantiateXXX,
+        // which the FMI 3.0 contract keeps callable with its `instanceEnvironment` until the
+        // instance is freed (a `Logger` lives no longer). The two strings are `CString`s,
+        // NUL-terminated and alive until after the call; the status values of FMI 2.0 and 3.0
+        // are the same numbers (OK 0, Warning 1, Discard 2, Error 3).
+        unsafe {
+            callback(
+                self.environment,
+                status as fmi_sys::fmi3::fmi3Status,
+                category.as_ptr(),
+                message.as_ptr(),
             );
         }
         CALLBACK_DEPTH.with(|d| d.set(depth));

@@ -1,6 +1,8 @@
 //! The one FMI 2.0 Co-Simulation layer every FMU of this project uses.
 //!
-//! - [`abi`]: the exported C functions (`export_fmu!`); with [`logging`], the only `unsafe` code.
+//! - [`abi`]: the exported C functions (`export_fmu!`); with [`abi3`] and [`logging`], the only
+//!   `unsafe` code.
+//! - [`abi3`], [`fmi3`]: the FMI 3.0 twin of the ABI (`export_fmu3!`) over the same instances.
 //! - [`registry`]: the live instances behind the handles, one call at a time each (safe Rust: a
 //!   handle is a token looked up, never an address read).
 //! - [`instance`]: one instance's state machine, value dispatch and FMU-state handling.
@@ -13,8 +15,10 @@
 //! - [`error`]: refusals and failures with the FMI status each returns.
 
 pub mod abi;
+pub mod abi3;
 pub mod declare;
 pub mod error;
+pub mod fmi3;
 pub mod fmu_state;
 pub mod instance;
 pub mod logging;

@@ -147,3 +147,129 @@ pub fn allowed(call: Call, state: FmiState) -> bool {
         ),
     }
 }
+
+/// Every instance-level function of FMI 3.0 (`src/fmi/abi3.rs`), grouped where one row serves
+/// several: the FMI 3.0 twin of [`Call`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call3 {
+    SetDebugLogging,
+    FreeInstance,
+    Reset,
+    /// fmi3Get/Set/Free/Serialize/DeserializeFMUState, fmi3SerializedFMUStateSize.
+    FmuState,
+    /// fmi3GetNumberOfEventIndicators, fmi3GetNumberOfContinuousStates.
+    GetNumberOf,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    EnterEventMode,
+    Terminate,
+    /// fmi3GetXXX (every type).
+    Get,
+    /// fmi3SetFloat64: continuous inputs change in ContinuousTimeMode too.
+    Set,
+    /// fmi3SetXXX of the other types.
+    SetDiscrete,
+    /// fmi3GetDirectionalDerivative, fmi3GetAdjointDerivative.
+    GetDerivatives,
+    /// fmi3GetNumberOfVariableDependencies, fmi3GetVariableDependencies.
+    GetVariableDependencies,
+    EnterConfigurationMode,
+    ExitConfigurationMode,
+    /// fmi3Get/SetClock, fmi3Get/SetInterval*, fmi3Get/SetShift*.
+    Clocks,
+    EvaluateDiscreteStates,
+    UpdateDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetContinuousStateDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
+    EnterStepMode,
+    GetOutputDerivatives,
+    DoStep,
+    ActivateModelPartition,
+}
+
+/// The FMI 3.0 table (FMI 3.0 §3.2.4 and §4.2.4, the Reference FMUs' masks), over the same
+/// [`FmiState`]s: FMI 3.0's Step Mode is [`FmiState::StepComplete`] (a discarded step leaves
+/// [`FmiState::StepFailed`], where the FMU still answers getters and state calls but takes no
+/// further step); Configuration Mode, Clock Activation Mode and Intermediate Update Mode are
+/// never entered (no structural parameters, clocks or intermediate updates). Where FMI 3.0 allows
+/// more than FMI 2.0 does (a setter in Terminated, derivatives in InitializationMode), the row
+/// keeps FMI 2.0's: every call this table admits, the shared [`allowed`] admits too
+/// (`tests/fmi3_layer.rs`), except fmi3GetNominalsOfContinuousStates, which FMI 3.0 allows in
+/// InitializationMode and the layer answers from the model directly.
+pub fn allowed3(call: Call3, state: FmiState) -> bool {
+    use FmiState::*;
+    match call {
+        Call3::SetDebugLogging
+        | Call3::FreeInstance
+        | Call3::Reset
+        | Call3::FmuState
+        | Call3::GetNumberOf
+        | Call3::GetVariableDependencies
+        | Call3::Clocks
+        | Call3::ActivateModelPartition => true,
+        Call3::EnterInitializationMode => state == Instantiated,
+        Call3::ExitInitializationMode => state == InitializationMode,
+        Call3::EnterEventMode | Call3::SetTime => matches!(state, EventMode | ContinuousTimeMode),
+        Call3::Terminate => matches!(
+            state,
+            StepComplete | StepFailed | EventMode | ContinuousTimeMode
+        ),
+        Call3::Get => state != Instantiated,
+        Call3::Set => matches!(
+            state,
+            Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode
+        ),
+        Call3::SetDiscrete => matches!(
+            state,
+            Instantiated | InitializationMode | StepComplete | EventMode
+        ),
+        Call3::GetDerivatives => matches!(
+            state,
+            InitializationMode | StepComplete | EventMode | ContinuousTimeMode | Terminated
+        ),
+        Call3::EnterConfigurationMode => matches!(state, Instantiated | StepComplete | EventMode),
+        Call3::ExitConfigurationMode => false,
+        Call3::EvaluateDiscreteStates => matches!(
+            state,
+            InitializationMode | EventMode | ContinuousTimeMode | StepComplete
+        ),
+        Call3::UpdateDiscreteStates | Call3::EnterContinuousTimeMode => state == EventMode,
+        Call3::CompletedIntegratorStep | Call3::SetContinuousStates => state == ContinuousTimeMode,
+        Call3::GetContinuousStateDerivatives => {
+            matches!(state, EventMode | ContinuousTimeMode | Terminated)
+        }
+        Call3::GetEventIndicators | Call3::GetContinuousStates => matches!(
+            state,
+            InitializationMode | EventMode | ContinuousTimeMode | Terminated
+        ),
+        Call3::GetNominalsOfContinuousStates => matches!(
+            state,
+            Instantiated | InitializationMode | EventMode | ContinuousTimeMode | Terminated
+        ),
+        Call3::EnterStepMode => matches!(state, InitializationMode | EventMode),
+        Call3::GetOutputDerivatives => matches!(state, StepComplete | Terminated),
+        Call3::DoStep => state == StepComplete,
+    }
+}
+
+/// A state by its FMI 3.0 name, for the refusals of the FMI 3.0 ABI.
+pub fn fmi3_name(state: FmiState) -> &'static str {
+    match state {
+        FmiState::Instantiated => "Instantiated",
+        FmiState::InitializationMode => "InitializationMode",
+        FmiState::StepComplete => "StepMode",
+        FmiState::StepFailed => {
+            "StepMode after a discarded step (restore an FMU state or terminate)"
+        }
+        FmiState::Terminated => "Terminated",
+        FmiState::Error => "the error state (after a failed computation)",
+        FmiState::EventMode => "EventMode",
+        FmiState::ContinuousTimeMode => "ContinuousTimeMode",
+    }
+}

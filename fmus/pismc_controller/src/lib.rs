@@ -10,4 +10,8 @@
 
 use hydro_pismc::fmus::PismcController;
 
+#[cfg(not(feature = "fmi3"))]
 hydro_pismc::export_fmu!(PismcController);
+// The FMI 3.0 twin (`--features fmi3`): the same model behind the fmi3 functions.
+#[cfg(feature = "fmi3")]
+hydro_pismc::export_fmu3!(PismcController);

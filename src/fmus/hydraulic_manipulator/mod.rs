@@ -24,6 +24,8 @@ mod partials;
 
 // `vars` (the variable table, `Io`, `Outputs`) and `impl FmuVariables`, from `interface.rs`.
 include!(concat!(env!("OUT_DIR"), "/HydraulicManipulator.rs"));
+// Its FMI 3.0 twin's token, description and arrays (codegen/xml3.rs).
+include!(concat!(env!("OUT_DIR"), "/fmi3/HydraulicManipulator.rs"));
 use vars::{Io, Outputs};
 
 /// The smallest fmi2SetupExperiment tolerance accepted: below it the embedded error estimate

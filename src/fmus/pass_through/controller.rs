@@ -6,6 +6,8 @@ use serde::{Deserialize, Serialize};
 
 // `vars` and `impl FmuVariables`, from `interface.rs` (`CONTROLLER`).
 include!(concat!(env!("OUT_DIR"), "/PassThroughController.rs"));
+// Its FMI 3.0 twin's token, description and arrays (codegen/xml3.rs).
+include!(concat!(env!("OUT_DIR"), "/fmi3/PassThroughController.rs"));
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PassThroughController {

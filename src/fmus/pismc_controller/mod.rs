@@ -25,6 +25,8 @@ pub mod interface;
 
 // `vars` (the variable table, `Io`, `Outputs`) and `impl FmuVariables`, from `interface.rs`.
 include!(concat!(env!("OUT_DIR"), "/PismcController.rs"));
+// Its FMI 3.0 twin's token, description and arrays (codegen/xml3.rs).
+include!(concat!(env!("OUT_DIR"), "/fmi3/PismcController.rs"));
 use vars::{Io, Outputs};
 
 /// What one sample produces: the held outputs and the advanced integral state ξ.
