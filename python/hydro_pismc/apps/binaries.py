@@ -33,6 +33,33 @@ FMI2_FUNCTIONS = (
 )
 
 # The FMI 2.0 platforms this project can put in an FMU: (binary format, accepted machines, suffix).
+# Every FMI 3.0 function of fmi3Functions.h (fmpy's FMI 3.0 importer binds them all by name): an
+# FMI 3.0 twin (the crate's `fmi3` feature, fmus/exports3.map) exports exactly these.
+FMI3_FUNCTIONS = (
+    "fmi3GetVersion", "fmi3SetDebugLogging", "fmi3InstantiateModelExchange", "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateScheduledExecution", "fmi3FreeInstance", "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode", "fmi3EnterEventMode", "fmi3Terminate", "fmi3Reset", "fmi3GetFloat32",
+    "fmi3GetFloat64", "fmi3GetInt8", "fmi3GetUInt8", "fmi3GetInt16", "fmi3GetUInt16", "fmi3GetInt32",
+    "fmi3GetUInt32", "fmi3GetInt64", "fmi3GetUInt64", "fmi3GetBoolean", "fmi3GetString", "fmi3GetBinary",
+    "fmi3GetClock", "fmi3SetFloat32", "fmi3SetFloat64", "fmi3SetInt8", "fmi3SetUInt8", "fmi3SetInt16",
+    "fmi3SetUInt16", "fmi3SetInt32", "fmi3SetUInt32", "fmi3SetInt64", "fmi3SetUInt64", "fmi3SetBoolean",
+    "fmi3SetString", "fmi3SetBinary", "fmi3SetClock", "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetVariableDependencies", "fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState", "fmi3DeserializeFMUState",
+    "fmi3GetDirectionalDerivative", "fmi3GetAdjointDerivative", "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode", "fmi3GetIntervalDecimal", "fmi3GetIntervalFraction", "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction", "fmi3SetIntervalDecimal", "fmi3SetIntervalFraction", "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction", "fmi3EvaluateDiscreteStates", "fmi3UpdateDiscreteStates",
+    "fmi3EnterContinuousTimeMode", "fmi3CompletedIntegratorStep", "fmi3SetTime", "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives", "fmi3GetEventIndicators", "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates", "fmi3GetNumberOfEventIndicators", "fmi3GetNumberOfContinuousStates",
+    "fmi3EnterStepMode", "fmi3GetOutputDerivatives", "fmi3DoStep", "fmi3ActivateModelPartition",
+)
+# The FMI 3.0 platform tuples this project builds, with the format, machines and suffix.
+PLATFORMS3 = {
+    "x86_64-linux": ("ELF", ("x86_64",), ".so"),
+}
+
 PLATFORMS = {
     "linux64": ("ELF", ("x86_64",), ".so"),
     "win64": ("PE", ("x86_64",), ".dll"),
@@ -158,6 +185,30 @@ def inspect(path: str | Path) -> Binary:
         if head.startswith(magic):
             return reader(path)
     raise BinaryError(f"{path}: neither ELF, PE nor Mach-O (starts with {head!r})")
+
+
+def check3(path: str | Path, platform: str, token: str) -> Binary:
+    """check() for an FMI 3.0 binary: the platform tuple's format and machine, the
+    instantiationToken inside it, exactly the FMI 3.0 functions, glibc <= 2.17."""
+    if platform not in PLATFORMS3:
+        raise BinaryError(f"{platform}: not one of the FMI 3.0 platforms built here ({', '.join(PLATFORMS3)})")
+    fmt, machines, _ = PLATFORMS3[platform]
+    b = inspect(path)
+    if b.format != fmt or not set(b.machines) <= set(machines):
+        raise BinaryError(
+            f"{path}: {b.format} for {'/'.join(b.machines)}; {platform} needs {fmt} for {' or '.join(machines)}"
+        )
+    if token.encode() not in Path(path).read_bytes():
+        raise BinaryError(f"{path} does not contain the instantiationToken {token}: binary and XML are from different builds")
+    missing = sorted(set(FMI3_FUNCTIONS) - set(b.exports))
+    extra = sorted(set(b.exports) - set(FMI3_FUNCTIONS))
+    if missing or extra:
+        raise BinaryError(
+            f"{path}: must export exactly the {len(FMI3_FUNCTIONS)} FMI 3.0 functions; missing {missing}, extra {extra}"
+        )
+    if fmt == "ELF" and (b.newest_glibc or (0,)) > GLIBC_FLOOR:
+        raise BinaryError(f"{path} needs GLIBC_{'.'.join(map(str, b.newest_glibc))} (at most GLIBC_2.17)")
+    return b
 
 
 def check(path: str | Path, platform: str, guid: str) -> Binary:

@@ -2,6 +2,7 @@
 
     hydro-pismc package [--profile release|debug] [--out dist] [--only ID ...]
                         [--platforms linux64 win64]
+    hydro-pismc package --fmi3 [--only ID ...]   # the FMI 3.0 twins: <out>/fmi3/<id>.fmu
 
 For each ``modelDescription/<modelIdentifier>.xml`` whose crate ``fmus/<snake_case id>/`` exists
 (an XML without its crate yet is skipped, with a note), this
@@ -238,12 +239,15 @@ def stamp(xml: bytes, tool: str, date: str) -> bytes:
     return out
 
 
-def cargo_build(package: str, crate_dir: Path, profile: str, fmi_platform: str = "linux64", repo: Path = REPO) -> Path:
-    """Build one cdylib for one FMI platform and return the shared library cargo produced."""
+def cargo_build(package: str, crate_dir: Path, profile: str, fmi_platform: str = "linux64", repo: Path = REPO,
+                features: tuple[str, ...] = (), target_dir: Path = FMU_TARGET_DIR) -> Path:
+    """Build one cdylib for one FMI platform and return the shared library cargo produced
+    (``features``: the crate's, e.g. ``fmi3`` for the FMI 3.0 twin, in its own ``target_dir``)."""
     triple, cargo_target, zig, _ = BUILDS[fmi_platform]
     suffix = binaries.PLATFORMS[fmi_platform][2]
     cmd = ["cargo", "zigbuild" if zig else "build", "--target", cargo_target, "-p", package,
-           *BUILD_STD, "--target-dir", str(repo / FMU_TARGET_DIR),
+           *(["--features", ",".join(features)] if features else []),
+           *BUILD_STD, "--target-dir", str(repo / target_dir),
            "--manifest-path", str(repo / "Cargo.toml"), "--message-format=json-render-diagnostics"]
     if profile == "release":
         cmd.insert(2, "--release")
@@ -451,6 +455,62 @@ def package_one(
     return target
 
 
+# The FMI 3.0 twins (issue 16): the FMUs whose crate has an `fmi3` feature, each built from the
+# same declaration (modelDescription/fmi3/<id>.xml, codegen/xml3.rs) into <out>/fmi3/<id>.fmu with
+# binaries/x86_64-linux/<id>.so (the same zigbuild, glibc 2.17 and std-from-source build as the
+# FMI 2.0 binaries, in their own target directory: a feature changes the crate's artifacts).
+FMI3_FMUS = ("HydraulicManipulator", "PismcController")
+FMU3_TARGET_DIR = Path("target") / "fmu3"
+FMI3_PLATFORM = "x86_64-linux"
+
+
+def package_fmi3(ident: str, profile: str, out: Path, repo: Path = REPO) -> Path:
+    """Build, check and zip the FMI 3.0 twin of one FMU; returns <out>/fmi3/<ident>.fmu."""
+    xml_path = repo / "modelDescription" / "fmi3" / f"{ident}.xml"
+    if not xml_path.is_file():
+        raise PackagingError(f"{xml_path} does not exist (UPDATE_MODEL_DESCRIPTIONS=1 cargo test --test model_descriptions)")
+    raw = xml_path.read_bytes()
+    root = ET.fromstring(raw)
+    if root.get("fmiVersion") != "3.0" or root.get("modelName") != ident:
+        raise PackagingError(f"{xml_path}: not the FMI 3.0 description of {ident}")
+    token = root.get("instantiationToken", "")
+    crate_dir = repo / "fmus" / mdx.crate_dir_name(ident)
+    with (crate_dir / "Cargo.toml").open("rb") as f:
+        meta = tomllib.load(f)
+    if "fmi3" not in meta.get("features", {}):
+        raise PackagingError(f"{crate_dir / 'Cargo.toml'} has no `fmi3` feature")
+    package = meta["package"]["name"]
+    xml = stamp(raw, generation_tool(repo), generation_date(source_date_epoch(repo)))
+    lib = cargo_build(package, crate_dir, profile, "linux64", repo, features=("fmi3",), target_dir=FMU3_TARGET_DIR)
+    target_dir = out / "fmi3"
+    target_dir.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"package3_{ident}_") as tmp:
+        stage = Path(tmp) / ident
+        stage.mkdir()
+        (stage / "modelDescription.xml").write_bytes(xml)
+        name = f"{ident}{binaries.PLATFORMS3[FMI3_PLATFORM][2]}"
+        debug = out / "debug" / "fmi3" / FMI3_PLATFORM / name
+        debug.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(lib, debug)
+        (stage / "binaries" / FMI3_PLATFORM).mkdir(parents=True)
+        binary = stage / "binaries" / FMI3_PLATFORM / name
+        strip(lib, "linux64", binary)
+        try:
+            binaries.check3(binary, FMI3_PLATFORM, token)
+        except binaries.BinaryError as e:
+            raise PackagingError(f"{ident}, FMI 3.0 {FMI3_PLATFORM}: {e}") from None
+        handle = ctypes.CDLL(str(binary), mode=os.RTLD_LOCAL)
+        missing = [f for f in binaries.FMI3_FUNCTIONS if not hasattr(handle, f)]
+        if missing:
+            raise PackagingError(f"{binary} does not export {', '.join(missing)}")
+        target = target_dir / f"{ident}.fmu"
+        write_zip(stage, target)
+    check_archive(target)
+    digest = hashlib.sha256(target.read_bytes()).hexdigest()
+    log(f"{ident} (FMI 3.0): wrote {target} ({target.stat().st_size} bytes, sha256 {digest[:16]}…)")
+    return target
+
+
 def check_archive(target: Path) -> None:
     problems = validate(target)
     if problems:
@@ -470,9 +530,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--only", nargs="*", metavar="MODEL_IDENTIFIER", help="package only these")
     p.add_argument("--platforms", nargs="+", choices=tuple(BUILDS), default=list(BUILDS),
                    help="FMI platforms to build (default: all); linux64 is needed for the reference run")
+    p.add_argument("--fmi3", action="store_true",
+                   help="package the FMI 3.0 twins instead (<out>/fmi3/<id>.fmu, x86_64-linux)")
     args = p.parse_args(argv)
     try:
         check_platform()
+        if args.fmi3:
+            built = [package_fmi3(i, args.profile, args.out.resolve()) for i in FMI3_FMUS
+                     if not args.only or i in args.only]
+            if not built:
+                raise PackagingError("nothing was packaged")
+            return 0
         if "linux64" not in args.platforms:
             raise PackagingError("--platforms must include linux64: the reference run is made on this machine")
         xmls = sorted((REPO / "modelDescription").glob("*.xml"))
