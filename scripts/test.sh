@@ -17,6 +17,8 @@ RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p hydro_pismc -q
 # Package before cargo test: tests/importer_fmi_crate.rs loads dist/*.fmu (and fails without).
 echo "[test] package the FMUs"
 "$HP" package --out dist
+echo "[test] package the FMI 3.0 twins (dist/fmi3/)"
+"$HP" package --fmi3 --out dist
 echo "[test] cargo test"
 cargo test --workspace
 echo "[test] the SSP archive of the closed loop"
