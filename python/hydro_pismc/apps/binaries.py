@@ -58,6 +58,7 @@ FMI3_FUNCTIONS = (
 # The FMI 3.0 platform tuples this project builds, with the format, machines and suffix.
 PLATFORMS3 = {
     "x86_64-linux": ("ELF", ("x86_64",), ".so"),
+    "x86_64-windows": ("PE", ("x86_64",), ".dll"),
 }
 
 PLATFORMS = {

@@ -3,6 +3,7 @@
     hydro-pismc package [--profile release|debug] [--out dist] [--only ID ...]
                         [--platforms linux64 win64]
     hydro-pismc package --fmi3 [--only ID ...]   # the FMI 3.0 twins: <out>/fmi3/<id>.fmu
+                                                # (x86_64-linux, x86_64-windows)
 
 For each ``modelDescription/<modelIdentifier>.xml`` whose crate ``fmus/<snake_case id>/`` exists
 (an XML without its crate yet is skipped, with a note), this
@@ -457,14 +458,17 @@ def package_one(
 
 # The FMI 3.0 twins (issue 16): the FMUs whose crate has an `fmi3` feature, each built from the
 # same declaration (modelDescription/fmi3/<id>.xml, codegen/xml3.rs) into <out>/fmi3/<id>.fmu with
-# binaries/x86_64-linux/<id>.so (the same zigbuild, glibc 2.17 and std-from-source build as the
-# FMI 2.0 binaries, in their own target directory: a feature changes the crate's artifacts).
+# binaries/x86_64-linux/<id>.so and binaries/x86_64-windows/<id>.dll: the same builds as the
+# FMI 2.0 linux64 and win64 binaries (zigbuild and glibc 2.17, MinGW; std from source), in their
+# own target directory (a feature changes the crate's artifacts).
 FMI3_FMUS = ("HydraulicManipulator", "PismcController")
 FMU3_TARGET_DIR = Path("target") / "fmu3"
-FMI3_PLATFORM = "x86_64-linux"
+# FMI 3.0 platform tuple -> the FMI 2.0 platform whose build (BUILDS) makes it.
+FMI3_PLATFORMS = {"x86_64-linux": "linux64", "x86_64-windows": "win64"}
 
 
-def package_fmi3(ident: str, profile: str, out: Path, repo: Path = REPO) -> Path:
+def package_fmi3(ident: str, profile: str, out: Path, repo: Path = REPO,
+                 platforms: tuple[str, ...] = tuple(FMI3_PLATFORMS)) -> Path:
     """Build, check and zip the FMI 3.0 twin of one FMU; returns <out>/fmi3/<ident>.fmu."""
     xml_path = repo / "modelDescription" / "fmi3" / f"{ident}.xml"
     if not xml_path.is_file():
@@ -481,33 +485,36 @@ def package_fmi3(ident: str, profile: str, out: Path, repo: Path = REPO) -> Path
         raise PackagingError(f"{crate_dir / 'Cargo.toml'} has no `fmi3` feature")
     package = meta["package"]["name"]
     xml = stamp(raw, generation_tool(repo), generation_date(source_date_epoch(repo)))
-    lib = cargo_build(package, crate_dir, profile, "linux64", repo, features=("fmi3",), target_dir=FMU3_TARGET_DIR)
+    libs = {p: cargo_build(package, crate_dir, profile, FMI3_PLATFORMS[p], repo, features=("fmi3",),
+                           target_dir=FMU3_TARGET_DIR) for p in platforms}
     target_dir = out / "fmi3"
     target_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"package3_{ident}_") as tmp:
         stage = Path(tmp) / ident
         stage.mkdir()
         (stage / "modelDescription.xml").write_bytes(xml)
-        name = f"{ident}{binaries.PLATFORMS3[FMI3_PLATFORM][2]}"
-        debug = out / "debug" / "fmi3" / FMI3_PLATFORM / name
-        debug.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(lib, debug)
-        (stage / "binaries" / FMI3_PLATFORM).mkdir(parents=True)
-        binary = stage / "binaries" / FMI3_PLATFORM / name
-        strip(lib, "linux64", binary)
-        try:
-            binaries.check3(binary, FMI3_PLATFORM, token)
-        except binaries.BinaryError as e:
-            raise PackagingError(f"{ident}, FMI 3.0 {FMI3_PLATFORM}: {e}") from None
-        handle = ctypes.CDLL(str(binary), mode=os.RTLD_LOCAL)
-        missing = [f for f in binaries.FMI3_FUNCTIONS if not hasattr(handle, f)]
-        if missing:
-            raise PackagingError(f"{binary} does not export {', '.join(missing)}")
+        for p, lib in libs.items():
+            name = f"{ident}{binaries.PLATFORMS3[p][2]}"
+            debug = out / "debug" / "fmi3" / p / name
+            debug.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(lib, debug)
+            (stage / "binaries" / p).mkdir(parents=True)
+            binary = stage / "binaries" / p / name
+            strip(lib, FMI3_PLATFORMS[p], binary)
+            try:
+                binaries.check3(binary, p, token)
+            except binaries.BinaryError as e:
+                raise PackagingError(f"{ident}, FMI 3.0 {p}: {e}") from None
+            if p == "x86_64-linux":
+                handle = ctypes.CDLL(str(binary), mode=os.RTLD_LOCAL)
+                missing = [f for f in binaries.FMI3_FUNCTIONS if not hasattr(handle, f)]
+                if missing:
+                    raise PackagingError(f"{binary} does not export {', '.join(missing)}")
         target = target_dir / f"{ident}.fmu"
         write_zip(stage, target)
     check_archive(target)
     digest = hashlib.sha256(target.read_bytes()).hexdigest()
-    log(f"{ident} (FMI 3.0): wrote {target} ({target.stat().st_size} bytes, sha256 {digest[:16]}…)")
+    log(f"{ident} (FMI 3.0, {', '.join(platforms)}): wrote {target} ({target.stat().st_size} bytes, sha256 {digest[:16]}…)")
     return target
 
 
@@ -536,7 +543,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         check_platform()
         if args.fmi3:
-            built = [package_fmi3(i, args.profile, args.out.resolve()) for i in FMI3_FMUS
+            # --platforms names FMI 2.0 platforms; each makes its FMI 3.0 twin's tuple.
+            platforms3 = tuple(p3 for p3, p2 in FMI3_PLATFORMS.items() if p2 in args.platforms)
+            built = [package_fmi3(i, args.profile, args.out.resolve(), platforms=platforms3) for i in FMI3_FMUS
                      if not args.only or i in args.only]
             if not built:
                 raise PackagingError("nothing was packaged")
