@@ -1,13 +1,16 @@
-"""The FMI 3.0 twins on both platforms they carry (dist/fmi3/*.fmu: binaries/x86_64-linux and
-binaries/x86_64-windows), through one small C host (tests/wine/fmi3_host.c) built for each: gcc
-on Linux, MinGW-w64 for Windows, run under Wine (Debian's wine64, the test's own prefix with the
-ProcessPrng shim, as tests/python/test_platforms.py does for FMI 2.0).
+"""The FMI 3.0 twins on the three platforms they carry (dist/fmi3/*.fmu: binaries/x86_64-linux,
+binaries/x86_64-windows, binaries/aarch64-linux), through one small C host
+(tests/wine/fmi3_host.c) built for each: gcc on Linux; MinGW-w64 for Windows, run under Wine
+(Debian's wine64, the test's own prefix with the ProcessPrng shim, as tests/python/test_platforms.py
+does for FMI 2.0); zig cc for aarch64-linux (glibc 2.17), run under qemu-user (Debian's
+qemu-user with the libc6-arm64-cross and libgcc-s1-arm64-cross runtime in /usr/aarch64-linux-gnu).
 
 - the binaries are the platform's format and export exactly the FMI 3.0 functions;
 - on x86_64-linux the host's closed loop (Gauss–Seidel, controller first, h = 1e-4, 4 s,
   pismc_continuous, 10 kg) is the FMI 2.0 loop of hydro_pismc.cosim.run bit for bit;
 - on x86_64-windows under Wine it agrees with x86_64-linux to 1e-10 of each column's scale (the
-  FMI 2.0 bound: the controller's sin and hypot come from msvcrt there, glibc's libm here).
+  FMI 2.0 bound: the controller's sin and hypot come from msvcrt there, glibc's libm here);
+- on aarch64-linux under qemu-user likewise (glibc's libm for aarch64).
 """
 
 from __future__ import annotations
@@ -19,6 +22,8 @@ import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -29,6 +34,8 @@ from conftest import REPO
 
 FMI3 = REPO / "dist" / "fmi3"
 WINE = os.environ.get("HYDRO_PISMC_WINE", "/usr/lib/wine/wine64")
+QEMU = os.environ.get("HYDRO_PISMC_QEMU_AARCH64", "/usr/bin/qemu-aarch64")
+AARCH64_SYSROOT = os.environ.get("HYDRO_PISMC_AARCH64_SYSROOT", "/usr/aarch64-linux-gnu")
 HOST = REPO / "tests" / "wine" / "fmi3_host.c"
 STEPS = 40_000
 CLOSED_LOOP_BOUND = 1e-10
@@ -125,3 +132,27 @@ def test_x86_64_windows_under_wine_matches_x86_64_linux(fmus, linux_loop, wine, 
     print(f"\nx86_64-windows under Wine vs x86_64-linux, FMI 3.0 closed loop 4 s: "
           f"{'bit-identical' if same else f'max diff {rel:.2e} of column scale, {differing:.1e} of the values differ'}")
     assert rel <= CLOSED_LOOP_BOUND, rel
+
+
+def _compare(name: str, other: np.ndarray, linux_loop: np.ndarray) -> None:
+    assert other.shape == linux_loop.shape == (STEPS, 27)
+    assert np.all(np.isfinite(other))
+    scale = np.maximum(np.abs(linux_loop).max(axis=0), np.finfo(float).tiny)
+    rel = float((np.abs(other - linux_loop) / scale).max())
+    same = other.tobytes() == linux_loop.tobytes()
+    print(f"\n{name} vs x86_64-linux, FMI 3.0 closed loop 4 s: "
+          f"{'bit-identical' if same else f'max diff {rel:.2e} of column scale'}")
+    assert rel <= CLOSED_LOOP_BOUND, rel
+
+
+def test_aarch64_linux_under_qemu_matches_x86_64_linux(fmus, linux_loop, tmp_path):
+    assert Path(QEMU).is_file(), f"{QEMU} missing: apt-get install qemu-user"
+    assert (Path(AARCH64_SYSROOT) / "lib" / "libgcc_s.so.1").is_file(), \
+        f"{AARCH64_SYSROOT}: apt-get install libc6-arm64-cross libgcc-s1-arm64-cross"
+    exe = tmp_path / "fmi3_host_aarch64"
+    subprocess.run([sys.executable, "-m", "ziglang", "cc", "-target", "aarch64-linux-gnu.2.17", "-O2", "-std=c11",
+                    "-o", str(exe), str(HOST), "-ldl"], check=True, cwd=tmp_path)
+    proc = subprocess.run([QEMU, "-L", AARCH64_SYSROOT, str(exe), *_args(fmus, "aarch64-linux", ".so")],
+                          capture_output=True, text=True, timeout=1800)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    _compare("aarch64-linux under qemu-user", _parse(proc.stdout), linux_loop)

@@ -59,6 +59,7 @@ FMI3_FUNCTIONS = (
 PLATFORMS3 = {
     "x86_64-linux": ("ELF", ("x86_64",), ".so"),
     "x86_64-windows": ("PE", ("x86_64",), ".dll"),
+    "aarch64-linux": ("ELF", ("aarch64",), ".so"),
 }
 
 PLATFORMS = {

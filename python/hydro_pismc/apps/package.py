@@ -3,7 +3,7 @@
     hydro-pismc package [--profile release|debug] [--out dist] [--only ID ...]
                         [--platforms linux64 win64]
     hydro-pismc package --fmi3 [--only ID ...]   # the FMI 3.0 twins: <out>/fmi3/<id>.fmu
-                                                # (x86_64-linux, x86_64-windows)
+                                                # (x86_64-linux, x86_64-windows, aarch64-linux)
 
 For each ``modelDescription/<modelIdentifier>.xml`` whose crate ``fmus/<snake_case id>/`` exists
 (an XML without its crate yet is skipped, with a note), this
@@ -241,11 +241,13 @@ def stamp(xml: bytes, tool: str, date: str) -> bytes:
 
 
 def cargo_build(package: str, crate_dir: Path, profile: str, fmi_platform: str = "linux64", repo: Path = REPO,
-                features: tuple[str, ...] = (), target_dir: Path = FMU_TARGET_DIR) -> Path:
+                features: tuple[str, ...] = (), target_dir: Path = FMU_TARGET_DIR,
+                build: tuple | None = None, suffix: str | None = None) -> Path:
     """Build one cdylib for one FMI platform and return the shared library cargo produced
-    (``features``: the crate's, e.g. ``fmi3`` for the FMI 3.0 twin, in its own ``target_dir``)."""
-    triple, cargo_target, zig, _ = BUILDS[fmi_platform]
-    suffix = binaries.PLATFORMS[fmi_platform][2]
+    (``features``: the crate's, e.g. ``fmi3`` for the FMI 3.0 twin, in its own ``target_dir``;
+    ``build`` and ``suffix``: a platform BUILDS does not have, e.g. BUILDS3's aarch64-linux)."""
+    triple, cargo_target, zig, _ = build or BUILDS[fmi_platform]
+    suffix = suffix or binaries.PLATFORMS[fmi_platform][2]
     cmd = ["cargo", "zigbuild" if zig else "build", "--target", cargo_target, "-p", package,
            *(["--features", ",".join(features)] if features else []),
            *BUILD_STD, "--target-dir", str(repo / target_dir),
@@ -281,9 +283,9 @@ def cargo_build(package: str, crate_dir: Path, profile: str, fmi_platform: str =
     return libs[0]
 
 
-def strip(lib: Path, fmi_platform: str, dest: Path) -> None:
+def strip(lib: Path, fmi_platform: str, dest: Path, tool: str | None = None) -> None:
     """The FMU's copy of a binary: symbols and debug info removed (the dynamic exports stay)."""
-    tool = BUILDS[fmi_platform][3]
+    tool = tool or BUILDS[fmi_platform][3]
     if shutil.which(tool) is None:
         raise PackagingError(f"{tool} not found: run bash scripts/setup.sh")
     # GNU strip writes the current time into a PE header unless SOURCE_DATE_EPOCH says otherwise
@@ -463,8 +465,11 @@ def package_one(
 # own target directory (a feature changes the crate's artifacts).
 FMI3_FMUS = ("HydraulicManipulator", "PismcController")
 FMU3_TARGET_DIR = Path("target") / "fmu3"
-# FMI 3.0 platform tuple -> the FMI 2.0 platform whose build (BUILDS) makes it.
-FMI3_PLATFORMS = {"x86_64-linux": "linux64", "x86_64-windows": "win64"}
+# FMI 3.0 platform tuple -> the FMI 2.0 platform whose build (BUILDS) makes it, or (BUILDS3) the
+# build of a platform FMI 2.0 has no name for: aarch64-linux (zigbuild against glibc 2.17, std
+# from source for the target, so no rustup target is needed; LLVM's strip reads aarch64 ELF).
+FMI3_PLATFORMS = {"x86_64-linux": "linux64", "x86_64-windows": "win64", "aarch64-linux": None}
+BUILDS3 = {"aarch64-linux": ("aarch64-unknown-linux-gnu", "aarch64-unknown-linux-gnu.2.17", True, "llvm-strip")}
 
 
 def package_fmi3(ident: str, profile: str, out: Path, repo: Path = REPO,
@@ -485,8 +490,9 @@ def package_fmi3(ident: str, profile: str, out: Path, repo: Path = REPO,
         raise PackagingError(f"{crate_dir / 'Cargo.toml'} has no `fmi3` feature")
     package = meta["package"]["name"]
     xml = stamp(raw, generation_tool(repo), generation_date(source_date_epoch(repo)))
-    libs = {p: cargo_build(package, crate_dir, profile, FMI3_PLATFORMS[p], repo, features=("fmi3",),
-                           target_dir=FMU3_TARGET_DIR) for p in platforms}
+    libs = {p: cargo_build(package, crate_dir, profile, FMI3_PLATFORMS[p] or "linux64", repo, features=("fmi3",),
+                           target_dir=FMU3_TARGET_DIR, build=BUILDS3.get(p),
+                           suffix=binaries.PLATFORMS3[p][2]) for p in platforms}
     target_dir = out / "fmi3"
     target_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"package3_{ident}_") as tmp:
@@ -500,7 +506,7 @@ def package_fmi3(ident: str, profile: str, out: Path, repo: Path = REPO,
             shutil.copyfile(lib, debug)
             (stage / "binaries" / p).mkdir(parents=True)
             binary = stage / "binaries" / p / name
-            strip(lib, FMI3_PLATFORMS[p], binary)
+            strip(lib, FMI3_PLATFORMS[p] or "linux64", binary, tool=BUILDS3.get(p, (None,) * 4)[3])
             try:
                 binaries.check3(binary, p, token)
             except binaries.BinaryError as e:
@@ -535,7 +541,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--profile", choices=("release", "debug"), default="release")
     p.add_argument("--out", type=Path, default=REPO / "dist")
     p.add_argument("--only", nargs="*", metavar="MODEL_IDENTIFIER", help="package only these")
-    p.add_argument("--platforms", nargs="+", choices=tuple(BUILDS), default=list(BUILDS),
+    p.add_argument("--platforms", nargs="+", choices=tuple(BUILDS), default=None,
                    help="FMI platforms to build (default: all); linux64 is needed for the reference run")
     p.add_argument("--fmi3", action="store_true",
                    help="package the FMI 3.0 twins instead (<out>/fmi3/<id>.fmu, x86_64-linux)")
@@ -543,13 +549,17 @@ def main(argv: list[str] | None = None) -> int:
     try:
         check_platform()
         if args.fmi3:
-            # --platforms names FMI 2.0 platforms; each makes its FMI 3.0 twin's tuple.
-            platforms3 = tuple(p3 for p3, p2 in FMI3_PLATFORMS.items() if p2 in args.platforms)
+            # --platforms names FMI 2.0 platforms, each making its FMI 3.0 twin's tuple; without it,
+            # every FMI 3.0 platform (aarch64-linux too).
+            platforms3 = tuple(p3 for p3, p2 in FMI3_PLATFORMS.items()
+                               if args.platforms is None or p2 in args.platforms)
             built = [package_fmi3(i, args.profile, args.out.resolve(), platforms=platforms3) for i in FMI3_FMUS
                      if not args.only or i in args.only]
             if not built:
                 raise PackagingError("nothing was packaged")
             return 0
+        if args.platforms is None:
+            args.platforms = list(BUILDS)
         if "linux64" not in args.platforms:
             raise PackagingError("--platforms must include linux64: the reference run is made on this machine")
         xmls = sorted((REPO / "modelDescription").glob("*.xml"))
