@@ -13,10 +13,14 @@ test_too=0
 [ "${1:-}" = "--test" ] && test_too=1
 
 # libclang-dev: fmi-sys runs bindgen. gcc-mingw-w64-x86-64: links x86_64-pc-windows-gnu (win64).
-packages=(libclang-dev gcc-mingw-w64-x86-64)
+# llvm: llvm-strip, which strips the FMI 3.0 twins' aarch64-linux binaries (package --fmi3).
+packages=(libclang-dev gcc-mingw-w64-x86-64 llvm)
 if [ "$test_too" -eq 1 ]; then
     # wine64: runs the win64 binaries (tests/python/test_platforms.py); valgrind: memcheck tests.
     packages+=(wine64 valgrind)
+    # qemu-user and the arm64 runtime: the FMI 3.0 twins' aarch64-linux binaries under
+    # qemu-aarch64 (tests/python/test_fmi3_platforms.py).
+    packages+=(qemu-user libc6-arm64-cross libgcc-s1-arm64-cross)
 fi
 if ! python3 -c 'import ensurepip, venv' >/dev/null 2>&1; then
     packages+=(python3-venv)  # Debian's python3 lacks ensurepip without it
