@@ -170,6 +170,8 @@ def run(
     With ``environment_fmu`` a third unit joins the loop, wired by name (module docstring)."""
     if environment_fmu is not None:
         return _run_with_environment(plant_fmu, controller_fmu, environment_fmu, scenario, progress=progress)
+    if _fmi_version(plant_fmu).startswith("3.") or _fmi_version(controller_fmu).startswith("3."):
+        return _run_fmi3(plant_fmu, controller_fmu, scenario)
     _check(scenario)
     h = scenario.h
     n = int(round(scenario.t_end / h))
@@ -223,6 +225,135 @@ def run(
         wall = wallclock.perf_counter() - started
 
     return _result(scenario, log_plant, log_ctrl, u_max=u_max, wall_time_s=wall, fmu_time_s=fmu_time)
+
+
+def _fmi_version(fmu: str | Path) -> str:
+    from fmpy import read_model_description
+
+    return read_model_description(str(fmu)).fmiVersion
+
+
+class _Unit3:
+    """One FMI 3.0 twin (dist/fmi3/*.fmu) under fmpy's FMU3Slave, addressed by the FMI 2.0 names
+    (``theta0[2]``, ``payload``): an element is set by writing its whole array (the rest from the
+    XML's start values before initialization, from the instance after)."""
+
+    def __init__(self, fmu: str | Path, name: str, tmp: str):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi3 import FMU3Slave
+
+        self.md = read_model_description(str(fmu))
+        if not self.md.fmiVersion.startswith("3."):
+            raise ValueError(f"{fmu}: an FMI 3.0 run needs both FMUs' FMI 3.0 twins")
+        d = extract(str(fmu), unzipdir=str(Path(tmp) / name))
+        self.slave = FMU3Slave(guid=self.md.guid, unzipDirectory=d,
+                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=name)
+        self.slave.instantiate()
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.initialized = False
+
+    def size(self, name: str) -> int:
+        shape = self.vars[name].shape
+        return int(np.prod(shape)) if shape else 1
+
+    def arrays(self, names: list[str]) -> tuple:
+        """(vr array, count, value buffer, values) for one fmi3Get/SetFloat64 on whole arrays."""
+        from fmpy.fmi3 import fmi3Float64, fmi3ValueReference
+
+        vrs = [self.vars[n].valueReference for n in names]
+        n = sum(self.size(x) for x in names)
+        return (fmi3ValueReference * len(vrs))(*vrs), len(vrs), (fmi3Float64 * n)(), n
+
+    def _current(self, v) -> list:
+        n = self.size(v.name)
+        if self.initialized:
+            get = {"Float64": self.slave.getFloat64, "Int32": self.slave.getInt32,
+                   "Boolean": self.slave.getBoolean}[v.type]
+            return list(get([v.valueReference], n))
+        start = (v.start or "").split()
+        convert = {"Float64": float, "Int32": int, "Boolean": lambda x: x == "true"}[v.type]
+        return [convert(x) for x in start] if len(start) == n else [convert("0")] * n
+
+    def set(self, values: dict) -> None:
+        by_var: dict[str, dict[int, object]] = {}
+        for name, value in values.items():
+            base, _, index = name.partition("[")
+            k = int(index.rstrip("]")) - 1 if index else 0
+            by_var.setdefault(base if index else name, {})[k] = value
+        for name, elements in by_var.items():
+            v = self.vars[name]
+            current = self._current(v)
+            for k, value in elements.items():
+                current[k] = value
+            if v.type == "Float64":
+                self.slave.setFloat64([v.valueReference], [float(x) for x in current])
+            elif v.type == "Int32":
+                self.slave.setInt32([v.valueReference], [int(x) for x in current])
+            else:
+                self.slave.setBoolean([v.valueReference], [bool(x) for x in current])
+
+    def initialize(self, start_values: dict) -> None:
+        self.set(start_values)
+        self.slave.enterInitializationMode(startTime=0.0)
+        self.slave.exitInitializationMode()
+        self.initialized = True
+
+
+def _run_fmi3(plant_fmu: str | Path, controller_fmu: str | Path, scenario: Scenario) -> Result:
+    """``run`` on the FMI 3.0 twins: the same masters, call for call (one fmi3Get/SetFloat64 on
+    whole arrays where FMI 2.0 has one fmi2Get/SetReal on their elements)."""
+    import tempfile
+
+    _check(scenario)
+    h = scenario.h
+    n = int(round(scenario.t_end / h))
+    with tempfile.TemporaryDirectory(prefix="cosim_fmi3_") as tmp:
+        plant, ctrl = _Unit3(plant_fmu, "plant", tmp), _Unit3(controller_fmu, "controller", tmp)
+        try:
+            plant.initialize({"payload": scenario.payload, **scenario.plant})
+            ctrl.initialize({"law": LAWS[scenario.law], **scenario.controller})
+            u_max = ctrl.slave.getFloat64([ctrl.vars["u_max"].valueReference])[0]
+            state = ["theta_m", "omega_m", "alpha_m"]
+            p_out = plant.arrays(state + ["theta", "p_L"])
+            c_in = ctrl.arrays(state)
+            c_out = ctrl.arrays(["u", "sigma", "theta_d", "e"])
+            p_in = plant.arrays(["u"])
+            ps, cs = plant.slave, ctrl.slave
+            pc, cc = ps.component, cs.component
+            changes = _changes(scenario, h, {"plant": plant, "controller": ctrl})
+            flags = (ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool(), ctypes.c_double())
+            refs = [ctypes.byref(x) for x in flags]
+            log_plant = np.full((n, p_out[3]), np.nan)
+            log_ctrl = np.full((n, c_out[3]), np.nan)
+            started = wallclock.perf_counter()
+            for k in range(n):
+                t = k * h
+                for unit, values in changes.get(k, ()):
+                    unit.set(values)
+                ps.fmi3GetFloat64(pc, *p_out)
+                ctypes.memmove(c_in[2], p_out[2], ctypes.sizeof(c_in[2]))
+                if scenario.master == "jacobi":
+                    cs.fmi3SetFloat64(cc, *c_in)
+                    cs.fmi3DoStep(cc, t, h, True, *refs)
+                    ps.fmi3DoStep(pc, t, h, True, *refs)
+                    cs.fmi3GetFloat64(cc, *c_out)
+                    ctypes.memmove(p_in[2], c_out[2], ctypes.sizeof(p_in[2]))
+                    ps.fmi3SetFloat64(pc, *p_in)
+                else:
+                    cs.fmi3SetFloat64(cc, *c_in)
+                    cs.fmi3DoStep(cc, t, h, True, *refs)
+                    cs.fmi3GetFloat64(cc, *c_out)
+                    ctypes.memmove(p_in[2], c_out[2], ctypes.sizeof(p_in[2]))
+                    ps.fmi3SetFloat64(pc, *p_in)
+                    ps.fmi3DoStep(pc, t, h, True, *refs)
+                log_plant[k] = p_out[2]
+                log_ctrl[k] = c_out[2]
+            wall = wallclock.perf_counter() - started
+        finally:
+            for unit in (plant, ctrl):
+                unit.slave.terminate()
+                unit.slave.freeInstance()
+    return _result(scenario, log_plant, log_ctrl, u_max=u_max, wall_time_s=wall, fmu_time_s=wall)
 
 
 def _run_with_environment(

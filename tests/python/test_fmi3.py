@@ -335,3 +335,22 @@ def test_fmi3_model_exchange_instance_walks_the_state_machine(fmus):
     assert any("illegal call sequence" in m for m in log.errors())
     me.terminate()
     me.freeInstance()
+
+
+def test_every_study_scenario_on_the_fmi3_twins_is_the_fmi2_run_bit_for_bit(fmus):
+    # hydro_pismc.cosim.run takes the FMI 3.0 twins too (same masters, call for call): the study's
+    # scenarios without the contact environment (an FMI 2.0 pythonfmu FMU), every law, both
+    # payloads, Jacobi with and without compensate_delay, the pick (payload 0 -> 10 kg at 1 s).
+    from hydro_pismc.apps.study import SCENARIOS
+
+    scenarios = [s for s in SCENARIOS if s.tag != "contact"]
+    assert len(scenarios) == 10
+    for scenario in scenarios:
+        a = run(PLANT2, CTRL2, scenario)
+        b = run(PLANT3, CTRL3, scenario)
+        assert a.u_max == b.u_max
+        for name in ("theta", "p_l", "u", "sigma", "theta_d", "error"):
+            x, y = getattr(a, name), getattr(b, name)
+            assert x.shape == y.shape == (40_000, 3)
+            assert x.tobytes() == y.tobytes(), (scenario.name, scenario.master, name)
+    print(f"\n{len(scenarios)} study scenarios: FMI 3.0 twins = FMI 2.0 FMUs, bit for bit")
