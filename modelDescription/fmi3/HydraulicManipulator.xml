@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="HydraulicManipulator" instantiationToken="{89c98a99-cdc4-e297-159f-5555b28d3d61}" description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state; alpha_m and tau also directly on the external load inputs tau_ext and f_tip (no direct feedthrough from u)." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="HydraulicManipulator" instantiationToken="{9373b3f8-b0ba-77aa-1e3e-37753f460351}" description="3-DOF revolute arm driven by electrohydraulic rotary actuators (servo valve, compressible oil, leakage, gear): the integrated link + actuator model, payload 0-10 kg. Outputs depend on the state; alpha_m and tau also directly on the external load inputs tau_ext and f_tip (no direct feedthrough from u)." author="hydro-pismc" version="0.1.0" copyright="Copyright 2026 hydro-pismc" license="MIT OR Apache-2.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="HydraulicManipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="HydraulicManipulator" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
@@ -194,7 +194,7 @@
     <InitialUnknown valueReference="29" dependencies="4 7 100 101 110 111 112 113 114 115 123"/>
     <InitialUnknown valueReference="32" dependencies="101 112 113"/>
     <InitialUnknown valueReference="35" dependencies=""/>
-    <InitialUnknown valueReference="38" dependencies="1 100 101 110 111 112 113 114 115 123 124 125 126 127 130 131 132 133 134 135 136 137 138"/>
+    <InitialUnknown valueReference="38" dependencies="1 100 101 110 111 112 113 114 115 123 124 125 126 127 130 131 132 133 134 135 136 137"/>
     <InitialUnknown valueReference="401" dependencies="101"/>
     <InitialUnknown valueReference="404" dependencies="1 100 101 110 111 112 113 114 115 123 127 130 131 132 136"/>
     <EventIndicator valueReference="299"/>

@@ -153,6 +153,7 @@ def test_directional_derivatives_match_central_differences(me_plant):
             # Relative to the entry, or to the unknown's size per the known's size.
             err = np.abs(jac[:, j] - fd) / (np.abs(jac[:, j]) + np.abs(scale) / KNOWN_SCALE[known.split("[")[0]])
             worst = max(worst, float(np.max(err)))
+    print(f"worst relative difference from central differences: {worst:.2e}")
     assert worst <= 1e-6, worst
 
 
