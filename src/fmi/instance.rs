@@ -585,7 +585,7 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// fmi2SetReal: [`Instance::set_values`]'s checks and all-or-nothing write, specialised for
+    /// fmi2SetReal: `Instance::set_values`'s checks and all-or-nothing write, specialised for
     /// the per-step path. The check pass keeps the `Io` slot of each of the first [`KEPT`]
     /// values from the variable it has loaded, so the write pass does not look them up again.
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Failure> {
