@@ -586,7 +586,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2SetReal: `Instance::set_values`'s checks and all-or-nothing write, specialised for
-    /// the per-step path. The check pass keeps the `Io` slot of each of the first [`KEPT`]
+    /// the per-step path. The check pass keeps the `Io` slot of each of the first `KEPT`
     /// values from the variable it has loaded, so the write pass does not look them up again.
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), Failure> {
         const F: &str = "fmi2SetReal";
