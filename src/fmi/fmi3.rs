@@ -94,7 +94,9 @@ pub struct Instance3<M: FmuModel> {
 
 impl<M: Fmu3> Instance3<M> {
     pub fn new(inner: Instance<M>) -> Self {
-        Instance3 { inner }
+        Instance3 {
+            inner: inner.for_fmi3(),
+        }
     }
 
     pub fn state(&self) -> FmiState {

@@ -90,6 +90,10 @@ pub struct Instance<M: FmuModel> {
     set_memo: SetMemo,
     /// The last fmi2GetReal call's references when they were one run of the `Io` block.
     get_memo: GetMemo,
+    /// Driven by the FMI 3.0 layer, whose own table ([`super::state_machine::allowed3`]) decides
+    /// which interface's calls are admitted (FMI 3.0 lets a Co-Simulation instance read its
+    /// continuous states and event indicators); FMI 2.0's interface check is then skipped.
+    fmi3: bool,
 }
 
 /// References that are consecutive slots of the `Io` block, `base..base + len` (an array's
@@ -243,7 +247,14 @@ impl<M: FmuModel> Instance<M> {
             stale: false,
             set_memo: SetMemo::EMPTY,
             get_memo: GetMemo::EMPTY,
+            fmi3: false,
         }
+    }
+
+    /// This instance answers FMI 3.0 calls (see the `fmi3` field).
+    pub fn for_fmi3(mut self) -> Self {
+        self.fmi3 = true;
+        self
     }
 
     pub fn interface(&self) -> Interface {
@@ -271,7 +282,7 @@ impl<M: FmuModel> Instance<M> {
     #[inline]
     pub fn require(&self, call: Call, function: &str) -> Result<(), Failure> {
         let me = self.interface == Interface::ModelExchange;
-        if call.model_exchange().is_some_and(|of_me| of_me != me) {
+        if !self.fmi3 && call.model_exchange().is_some_and(|of_me| of_me != me) {
             return Err(wrong_interface(function, self.interface));
         }
         if allowed(call, self.state) {
