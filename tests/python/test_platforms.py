@@ -338,7 +338,8 @@ def test_prerequisites_without_root_stop_at_once_with_the_command(world_readable
                           env=env, capture_output=True, text=True, timeout=60)
     assert proc.returncode == 1
     want = ("sudo sh -c 'apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y "
-            "--no-install-recommends libclang-dev gcc-mingw-w64-x86-64 wine64 valgrind")
+            "--no-install-recommends libclang-dev gcc-mingw-w64-x86-64 llvm wine64 valgrind qemu-user "
+            "libc6-arm64-cross libgcc-s1-arm64-cross")
     assert want in proc.stderr, proc.stderr
     assert not (tmp_path / "apt.log").exists()
 
@@ -352,5 +353,5 @@ def test_prerequisites_as_root_install_the_missing_packages(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "apt.log").read_text().splitlines() == [
         "apt-get update",
-        "apt-get install -y --no-install-recommends libclang-dev gcc-mingw-w64-x86-64",
+        "apt-get install -y --no-install-recommends libclang-dev gcc-mingw-w64-x86-64 llvm",
     ]
