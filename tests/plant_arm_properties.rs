@@ -2,33 +2,13 @@
 //! M symmetric positive definite, Ṁ − 2C skew-symmetric, C θ̇ = c, `evaluate` equal to the
 //! single-purpose functions, Ĝ θ = g, ∂g/∂θ against finite differences, sinc near 0.
 
+mod common;
+
+use common::rng::Rng;
 use hydro_pismc::plant::{
     christoffel, coriolis, evaluate, gravity, gravity_hat, gravity_jacobian, mass_matrix, ArmParams,
 };
 use nalgebra::{Matrix3, Vector3};
-
-/// xorshift64*: deterministic, dependency-free.
-struct Rng(u64);
-
-impl Rng {
-    fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-    fn vec3(&mut self, lo: f64, hi: f64) -> Vector3<f64> {
-        Vector3::new(
-            self.uniform(lo, hi),
-            self.uniform(lo, hi),
-            self.uniform(lo, hi),
-        )
-    }
-}
 
 const N: usize = 200;
 const PI: f64 = std::f64::consts::PI;

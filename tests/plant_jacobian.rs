@@ -4,6 +4,9 @@
 //! states; the valve's clamps; and the relation to the controller's nominal model Ā, B̄ (§7.1),
 //! built here from the arm functions and the third-order form, not from the Jacobian.
 
+mod common;
+
+use common::rng::Rng;
 use hydro_pismc::control::{flow_gain_at, JerkModel};
 use hydro_pismc::plant::jacobian::{KNOWNS, P_L, U};
 use hydro_pismc::plant::{
@@ -12,31 +15,13 @@ use hydro_pismc::plant::{
 };
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-/// xorshift64*: deterministic, dependency-free.
-struct Rng(u64);
-
-impl Rng {
-    fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-    fn vec3(&mut self, lo: [f64; 3], hi: [f64; 3]) -> Vector3<f64> {
-        Vector3::from_fn(|i, _| self.uniform(lo[i], hi[i]))
-    }
-    /// ±[0.05, 9] V: inside the valve's range, away from the xv = 0 kink.
-    fn command(&mut self) -> f64 {
-        let m = self.uniform(0.05, 9.0);
-        if self.next_f64() < 0.5 {
-            -m
-        } else {
-            m
-        }
+/// ±[0.05, 9] V: inside the valve's range, away from the xv = 0 kink.
+fn command(rng: &mut Rng) -> f64 {
+    let m = rng.uniform(0.05, 9.0);
+    if rng.next_f64() < 0.5 {
+        -m
+    } else {
+        m
     }
 }
 
@@ -77,16 +62,16 @@ fn random_point(rng: &mut Rng, springs: bool) -> Point {
     }
     let (ng, ps) = (params.actuator.ng, params.actuator.ps);
     let deg = |d: f64| d.to_radians();
-    let theta = rng.vec3(
+    let theta = rng.vec3_in(
         [deg(-160.0), deg(-225.0), deg(-46.0)],
         [deg(160.0), deg(45.0), deg(225.0)],
     );
     let w = [deg(120.0), deg(110.0), deg(110.0)];
-    let omega = rng.vec3([-w[0], -w[1], -w[2]], w);
-    let p_l = rng.vec3([-0.8 * ps; 3], [0.8 * ps; 3]);
-    let u = Vector3::new(rng.command(), rng.command(), rng.command());
-    let tau = rng.vec3([-50.0; 3], [50.0; 3]);
-    let f = rng.vec3([-150.0; 3], [150.0; 3]);
+    let omega = rng.vec3_in([-w[0], -w[1], -w[2]], w);
+    let p_l = rng.vec3_in([-0.8 * ps; 3], [0.8 * ps; 3]);
+    let u = Vector3::new(command(rng), command(rng), command(rng));
+    let tau = rng.vec3_in([-50.0; 3], [50.0; 3]);
+    let f = rng.vec3_in([-150.0; 3], [150.0; 3]);
     let mut k = Knowns::zeros();
     for (i, v) in [theta / ng, omega / ng, p_l, u, tau, f].iter().enumerate() {
         k.fixed_rows_mut::<3>(3 * i).copy_from(v);
@@ -377,7 +362,7 @@ fn in_the_papers_coordinates_the_plant_is_the_nominal_model_plus_named_terms() {
         let a = params.actuator;
         let (ng, h) = (a.ng, a.four_beta_over_vt());
         let deg = |d: f64| d.to_radians();
-        let theta = rng.vec3(
+        let theta = rng.vec3_in(
             [deg(-160.0), deg(-225.0), deg(-46.0)],
             [deg(160.0), deg(45.0), deg(225.0)],
         );
@@ -387,7 +372,7 @@ fn in_the_papers_coordinates_the_plant_is_the_nominal_model_plus_named_terms() {
         let u = if n % 4 < 2 {
             Vector3::zeros()
         } else {
-            Vector3::new(rng.command(), rng.command(), rng.command())
+            Vector3::new(command(&mut rng), command(&mut rng), command(&mut rng))
         };
         let jac = PlantJacobian::at(&params, &x, &u, &ExternalLoad::NONE);
         let lin = in_nominal_coordinates(&jac).unwrap();

@@ -9,31 +9,10 @@
 
 mod common;
 
+use common::rng::Rng;
 use common::rotations::{ry, rz};
 use hydro_pismc::plant::{evaluate, ArmParams};
 use nalgebra::{Matrix3, Vector3};
-
-struct Rng(u64);
-
-impl Rng {
-    fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-    fn vec3(&mut self, lo: f64, hi: f64) -> Vector3<f64> {
-        Vector3::new(
-            self.uniform(lo, hi),
-            self.uniform(lo, hi),
-            self.uniform(lo, hi),
-        )
-    }
-}
 
 /// Kinetic energy T(θ, θ̇) and potential V(θ) of the arm with payload `mp`.
 fn energies(p: &ArmParams, mp: f64, th: &Vector3<f64>, w: &Vector3<f64>) -> (f64, f64) {

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod layer;
+pub mod rng;
 pub mod rotations;
 
 use hydro_pismc::fmi::{FmuModel, Instance, Logger};
