@@ -53,7 +53,7 @@ fn status(result: Result<Status, Failure>, log: &Logger) -> fmi2Status {
     }
 }
 
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+pub(super) fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
     payload
         .downcast_ref::<&str>()
         .map(|s| s.to_string())
@@ -110,7 +110,7 @@ pub fn with_instance<M: FmuModel>(
 /// # Safety
 /// `ptr` must be NULL or point to `n` initialized, aligned `T` that nothing writes while `'a`
 /// lasts (the FMI 2.0 contract for an input array and its count).
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
+pub(super) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -129,7 +129,7 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], F
 /// `ptr` must be NULL or point to `n` aligned, writable `T` that nothing else reads or writes
 /// while `'a` lasts (the FMI 2.0 contract for an output array and its count; it overlaps no
 /// other argument).
-unsafe fn slice_mut<'a, T>(
+pub(super) unsafe fn slice_mut<'a, T>(
     ptr: *mut T,
     n: usize,
     what: &str,
@@ -162,7 +162,7 @@ fn buffer<T>(n: usize, function: &str) -> Result<Vec<T>, Failure> {
 ///
 /// # Safety
 /// `s` must be NULL or point to a NUL-terminated string that nothing writes during the call.
-unsafe fn string(s: fmi2String) -> Option<String> {
+pub(super) unsafe fn string(s: fmi2String) -> Option<String> {
     if s.is_null() {
         return None;
     }

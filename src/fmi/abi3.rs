@@ -16,7 +16,8 @@
 //! updates, output derivatives, the variable-dependency queries, Scheduled Execution, and the
 //! value types no variable has (Float32, the other integers, String, Binary).
 
-use super::abi::OK;
+// The pointer helpers and the panic text are FMI 2.0's (the same C types and contracts).
+use super::abi::{panic_text, slice, slice_mut, string, OK};
 use super::fmi3::{fmi3_message, Fmu3, Instance3};
 use super::instance::{EventInfo, Failure, Instance, Interface, Kind, Status};
 use super::logging::Logger;
@@ -24,7 +25,6 @@ use super::registry::{self, Freed, Refusal};
 use super::state_machine::Call3;
 use fmi_sys::fmi3::*;
 use std::ffi::CStr;
-use std::mem::MaybeUninit;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 pub const VERSION3: &CStr = c"3.0";
@@ -47,14 +47,6 @@ fn status(result: Result<Status, Failure>, log: &Logger) -> fmi3Status {
             }
         }
     }
-}
-
-fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "unknown panic".into())
 }
 
 /// The registry token an `fmi3Instance` carries: never dereferenced.
@@ -94,57 +86,6 @@ pub fn with_instance3<M: Fmu3>(
             fmi3Status_fmi3Error
         }
     }
-}
-
-/// The caller's array `ptr[0..n]`; NULL with `n > 0` is refused.
-///
-/// # Safety
-/// `ptr` must be NULL or point to `n` initialized, aligned `T` that nothing writes while `'a`
-/// lasts (the FMI 3.0 contract for an input array and its count).
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    if ptr.is_null() {
-        return Err(format!("{what} is NULL but its count is {n}").into());
-    }
-    // SAFETY: `ptr` is non-NULL and `n > 0` (checked above); the caller guarantees `n`
-    // initialized, aligned `T` behind it, unwritten for `'a` (this function's contract).
-    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
-}
-
-/// The caller's output array `ptr[0..n]` as `MaybeUninit<T>` (written, never read).
-///
-/// # Safety
-/// `ptr` must be NULL or point to room for `n` aligned `T` that nothing else uses while `'a`
-/// lasts (the FMI 3.0 contract for an output array; it overlaps no other argument).
-unsafe fn slice_mut<'a, T>(
-    ptr: *mut T,
-    n: usize,
-    what: &str,
-) -> Result<&'a mut [MaybeUninit<T>], Failure> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    if ptr.is_null() {
-        return Err(format!("{what} is NULL but its count is {n}").into());
-    }
-    // SAFETY: `ptr` is non-NULL and `n > 0` (checked above); the caller guarantees room for `n`
-    // aligned `T`, used by nothing else for `'a`. `MaybeUninit<T>` has `T`'s layout.
-    Ok(unsafe { std::slice::from_raw_parts_mut(ptr.cast::<MaybeUninit<T>>(), n) })
-}
-
-/// An owned copy of the caller's C string, or `None` for NULL.
-///
-/// # Safety
-/// `s` must be NULL or point to a NUL-terminated string that nothing writes during the call.
-unsafe fn string(s: fmi3String) -> Option<String> {
-    if s.is_null() {
-        return None;
-    }
-    // SAFETY: `s` is non-NULL (checked above) and NUL-terminated, unchanged while copied here.
-    let borrowed = unsafe { CStr::from_ptr(s) };
-    Some(borrowed.to_string_lossy().into_owned())
 }
 
 /// Writes `value` to a single out-pointer of the caller, refused when NULL.
