@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::actuator::{open_side, orifice_coefficient, pressure_margin, spool_displacement};
 use super::arm::{gravity, ArmCoefficients, ArmDynamics, PoseTrig};
-use super::linalg::solve_waist_decoupled;
+use super::linalg::{solve_waist_decoupled, times_waist_decoupled};
 use super::load::{ExternalLoad, Reach};
 use super::params::{ActuatorParams, PlantParams};
 use super::state::PlantState;
@@ -160,7 +160,8 @@ impl Dynamics {
     ) -> (Vector3<f64>, Vector3<f64>) {
         let ng = self.actuator.ng;
         let (alpha_m, arm) = self.acceleration_and_arm_at(x, pose, load);
-        let tau = arm.m * (alpha_m * ng) + arm.c + arm.g;
+        // M is waist-decoupled (M12 = M13 = 0, module `arm`).
+        let tau = times_waist_decoupled(&arm.m, &(alpha_m * ng)) + arm.c + arm.g;
         match load {
             None => (alpha_m, tau),
             Some(load) => (alpha_m, tau - self.external_torque(load, x, pose)),

@@ -26,6 +26,18 @@ pub fn solve_waist_decoupled(a: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64>
     )
 }
 
+/// A v for a waist-decoupled A (A12 = A13 = A21 = A31 = 0, as in [`solve_waist_decoupled`]):
+/// the products with the structural zeros left out (they cannot be folded away: 0 · ∞ is NaN).
+/// The same bits as `a * v` for finite v, up to the sign of a zero.
+#[inline(always)]
+pub fn times_waist_decoupled(a: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(
+        a[(0, 0)] * v[0],
+        a[(1, 1)] * v[1] + a[(1, 2)] * v[2],
+        a[(2, 1)] * v[1] + a[(2, 2)] * v[2],
+    )
+}
+
 /// A⁻¹ for the waist-decoupled A of [`solve_waist_decoupled`]: for a caller that applies it to
 /// many right-hand sides (the plant's Jacobian has twelve). Its zeros stay exact zeros.
 pub fn inverse_waist_decoupled(a: &Matrix3<f64>) -> Matrix3<f64> {
@@ -68,6 +80,28 @@ mod tests {
         let b = Vector3::new(1.0, -2.0, 0.5);
         let x = inverse_waist_decoupled(&a) * b;
         assert!((x - solve_waist_decoupled(&a, &b)).norm() <= 1e-14 * x.norm());
+    }
+
+    #[test]
+    fn the_structured_product_is_the_dense_one_bit_for_bit() {
+        // nalgebra's product sums column by column, (a_i1 v1 + a_i2 v2) + a_i3 v3: with the
+        // zeros' products (±0) left out the finite sums are the same bits.
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
+        };
+        for _ in 0..1000 {
+            let (a11, a22, a23, a33) = (next(), next(), next(), next());
+            let a = Matrix3::new(a11, 0.0, 0.0, 0.0, a22, a23, 0.0, a23, a33);
+            let v = Vector3::new(next(), next(), next());
+            let (dense, structured) = (a * v, times_waist_decoupled(&a, &v));
+            for i in 0..3 {
+                assert_eq!(dense[i].to_bits(), structured[i].to_bits(), "{a} {v}");
+            }
+        }
     }
 
     #[test]

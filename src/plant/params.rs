@@ -135,12 +135,14 @@ impl JointLimits {
 
     /// Per joint: true when the link angle θ or speed θ̇ is outside its limit.
     ///
-    /// Written as "not inside" so that a NaN state also counts as an excursion.
+    /// Written as "not inside" so that a NaN state also counts as an excursion; without short
+    /// circuit, so that the nine compares need no branch (it runs after every plant step).
+    #[inline]
     pub fn excursion(&self, theta: &Vector3<f64>, omega: &Vector3<f64>) -> [bool; 3] {
         core::array::from_fn(|i| {
-            let inside = theta[i] >= self.theta_min[i]
-                && theta[i] <= self.theta_max[i]
-                && omega[i].abs() <= self.omega_max[i];
+            let inside = (theta[i] >= self.theta_min[i])
+                & (theta[i] <= self.theta_max[i])
+                & (omega[i].abs() <= self.omega_max[i]);
             !inside
         })
     }

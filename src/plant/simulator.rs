@@ -663,6 +663,7 @@ impl Plant {
     }
 
     /// Per joint: link angle or speed outside `limits` (Table 1 by default).
+    #[inline]
     pub fn excursion(&self, limits: &JointLimits) -> [bool; 3] {
         limits.excursion(&self.theta(), &self.omega())
     }
