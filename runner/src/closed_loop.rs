@@ -58,8 +58,12 @@ impl<const NY: usize, const NX: usize, const NC: usize, const NU: usize>
     ClosedLoop<NY, NX, NC, NU>
 {
     /// Communication step k, from t_k = k·h to t_k + h: the plant's outputs at t_k are left in
-    /// `plant_row`, the controller's of sample k in `ctrl_row`.
-    #[inline]
+    /// `plant_row`, the controller's of sample k in `ctrl_row`. Always inlined: [`run`]'s loop
+    /// then keeps the step's state in registers and branches on each call's status directly,
+    /// instead of a call per step and its `Result` returned through memory.
+    ///
+    /// [`run`]: ClosedLoop::run
+    #[inline(always)]
     pub fn step<P, C>(
         &self,
         master: Master,

@@ -4,12 +4,14 @@
 //! instances made and driven through the crate's safe API. The runner writes no `unsafe`.
 
 use std::ffi::CString;
+use std::fmt::Display;
 use std::path::Path;
 use std::sync::Arc;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, Instance as CsInstance};
 use fmi::fmi2::schema::{Causality, Fmi2ModelDescription, ScalarVariable, ScalarVariableElement};
+use fmi::fmi2::{Fmi2Error, Fmi2Res};
 use fmi::traits::{FmiImport, FmiInstance};
 use fmi::CS;
 
@@ -138,9 +140,58 @@ pub fn install_logger() {
     }
 }
 
-/// What a failed call says: the instance, the call and the status.
-fn failed(instance: &CsInstance<CS>, what: &str, e: fmi::fmi2::Fmi2Error) -> String {
+/// What a failed call says: the instance, the call and the status. Cold and out of line, so the
+/// wrappers below keep only the call and a status test, small enough to inline into the step.
+#[cold]
+#[inline(never)]
+fn failed(instance: &CsInstance<CS>, what: &dyn Display, e: Fmi2Error) -> String {
     format!("{}: {what} returned fmi2{e}", instance.name())
+}
+
+/// A status other than OK and Warning, numbered as fmi2Status numbers it, and as wide (with a
+/// narrower representation the compiler keeps the jump table, see [`refused`]).
+#[derive(Clone, Copy)]
+#[repr(u32)]
+enum Refusal {
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+/// A call's result, its error as a [`Refusal`]. The crate maps each status to an `Fmi2Error`;
+/// mapped back to the status's own number, the compiler folds the two maps into one test of the
+/// status after each call (success: at most 1), where the `Fmi2Error` itself, carried to the
+/// message, costs a jump table over the five statuses.
+#[inline(always)]
+fn refused(result: Result<Fmi2Res, Fmi2Error>) -> Result<(), Refusal> {
+    match result {
+        Ok(_) => Ok(()),
+        Err(Fmi2Error::Discard) => Err(Refusal::Discard),
+        Err(Fmi2Error::Error) => Err(Refusal::Error),
+        Err(Fmi2Error::Fatal) => Err(Refusal::Fatal),
+        // Made when loading, never from a call's status.
+        Err(Fmi2Error::TypesPlatformMismatch(_)) => Err(Refusal::Error),
+    }
+}
+
+/// [`failed`] for a [`Refusal`], with the crate's name of the status.
+#[cold]
+#[inline(never)]
+fn refusal(instance: &CsInstance<CS>, what: &dyn Display, r: Refusal) -> String {
+    let e = match r {
+        Refusal::Discard => Fmi2Error::Discard,
+        Refusal::Error => Fmi2Error::Error,
+        Refusal::Fatal => Fmi2Error::Fatal,
+    };
+    failed(instance, what, e)
+}
+
+/// [`refusal`] of fmi2DoStep: t and h go by value and are formatted only here (a message built in
+/// the wrapper would keep them in memory on every step).
+#[cold]
+#[inline(never)]
+fn step_refused(instance: &CsInstance<CS>, t: f64, h: f64, r: Refusal) -> String {
+    refusal(instance, &format_args!("fmi2DoStep(t = {t}, h = {h})"), r)
 }
 
 /// The master drives the `fmi` crate's instances directly (the runner, and the main crate's
@@ -149,24 +200,15 @@ impl Slave for CsInstance<CS> {
     type Error = String;
     #[inline]
     fn get_reals(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
-        match self.get_real(vrs, values) {
-            Ok(_) => Ok(()),
-            Err(e) => Err(failed(self, "fmi2GetReal", e)),
-        }
+        refused(self.get_real(vrs, values)).map_err(|r| refusal(self, &"fmi2GetReal", r))
     }
     #[inline]
     fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        match self.set_real(vrs, values) {
-            Ok(_) => Ok(()),
-            Err(e) => Err(failed(self, "fmi2SetReal", e)),
-        }
+        refused(self.set_real(vrs, values)).map_err(|r| refusal(self, &"fmi2SetReal", r))
     }
     #[inline]
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        match CoSimulation::do_step(self, t, h, true) {
-            Ok(_) => Ok(()), // the hot path: no message is formatted
-            Err(e) => Err(failed(self, &format!("fmi2DoStep(t = {t}, h = {h})"), e)),
-        }
+        refused(CoSimulation::do_step(self, t, h, true)).map_err(|r| step_refused(self, t, h, r))
     }
 }
 
@@ -242,11 +284,11 @@ impl Instance {
     pub fn initialize(&mut self, start_time: f64) -> Result<(), String> {
         let cs = &mut self.cs;
         Common::setup_experiment(cs, None, start_time, None)
-            .map_err(|e| failed(cs, "fmi2SetupExperiment", e))?;
+            .map_err(|e| failed(cs, &"fmi2SetupExperiment", e))?;
         Common::enter_initialization_mode(cs)
-            .map_err(|e| failed(cs, "fmi2EnterInitializationMode", e))?;
+            .map_err(|e| failed(cs, &"fmi2EnterInitializationMode", e))?;
         Common::exit_initialization_mode(cs)
-            .map_err(|e| failed(cs, "fmi2ExitInitializationMode", e))?;
+            .map_err(|e| failed(cs, &"fmi2ExitInitializationMode", e))?;
         Ok(())
     }
 }
