@@ -272,41 +272,46 @@ pub struct Metrics {
 }
 
 pub fn metrics(tr: &Trace) -> Metrics {
-    let n = tr.ctrl.len();
-    let mut m = Metrics {
-        max_error_deg: [0.0; 3],
-        rms_error_deg: [0.0; 3],
-        final_error_deg: [f64::NAN; 3],
-        tv_u_per_s: [0.0; 3],
-        time_at_limit_s: [0.0; 3],
-    };
-    // One pass over the rows, the three joints side by side (each joint's sums in row order,
-    // as `cosim.metrics` adds them).
+    // One pass over the rows, the three joints side by side, each joint's sums in row order as
+    // `cosim.metrics` adds them; the sums in locals (registers), written to the result once.
     let limit = tr.u_max * (1.0 - 1e-12);
-    let mut sq = [0.0; 3];
+    let mut max = [0.0f64; 3];
+    let mut sq = [0.0f64; 3];
+    let mut tv = [0.0f64; 3];
     let mut at_limit = [0usize; 3];
-    let mut previous: Option<&[f64; 12]> = None;
-    for row in &tr.ctrl {
+    let mut final_error = [f64::NAN; 3];
+    let mut add = |row: &[f64; 12]| {
         for i in 0..3 {
             let e = deg(row[9 + i]).abs();
-            m.max_error_deg[i] = m.max_error_deg[i].max(e);
+            // f64::max(max, e) for a running maximum that is never NaN (it starts at 0): e
+            // when larger, the maximum when not (NaN e included); one maxsd.
+            max[i] = if e > max[i] { e } else { max[i] };
             sq[i] += e * e;
             at_limit[i] += usize::from(row[i].abs() >= limit);
-            if let Some(before) = previous {
-                m.tv_u_per_s[i] += (row[i] - before[i]).abs();
+        }
+    };
+    if let Some((first, rest)) = tr.ctrl.split_first() {
+        add(first);
+        let mut before = first;
+        for row in rest {
+            add(row);
+            for i in 0..3 {
+                tv[i] += (row[i] - before[i]).abs();
             }
+            before = row;
         }
-        previous = Some(row);
-    }
-    for i in 0..3 {
-        m.rms_error_deg[i] = (sq[i] / n as f64).sqrt();
-        if let Some(last) = tr.ctrl.last() {
-            m.final_error_deg[i] = deg(last[9 + i]).abs();
+        for i in 0..3 {
+            final_error[i] = deg(before[9 + i]).abs();
         }
-        m.tv_u_per_s[i] /= tr.t_end;
-        m.time_at_limit_s[i] = at_limit[i] as f64 * tr.h;
     }
-    m
+    let n = tr.ctrl.len() as f64;
+    Metrics {
+        max_error_deg: max,
+        rms_error_deg: sq.map(|s| (s / n).sqrt()),
+        final_error_deg: final_error,
+        tv_u_per_s: tv.map(|v| v / tr.t_end),
+        time_at_limit_s: at_limit.map(|c| c as f64 * tr.h),
+    }
 }
 
 /// The CSV's columns, as `cosim.write_csv` names them: t, θ, θd, e (deg), u, σ (V), p_L (bar).
