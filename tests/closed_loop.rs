@@ -31,7 +31,7 @@ pub fn run(law: i32, payload: f64, h: f64, t_end: f64) -> Metrics {
     let mut u_max = [0.0];
     ctrl.get_reals(&[vr_of::<C>("u_max")], &mut u_max).unwrap();
     let closed_loop = Cosim::cosim(h, |n| Ok(vr_of::<P>(n)), |n| Ok(vr_of::<C>(n))).unwrap();
-    let mut trace = Trace::nan_filled(h, t_end, u_max[0]);
+    let mut trace = Trace::new(h, t_end, u_max[0]);
     closed_loop
         .record(Master::GaussSeidel, &mut plant, &mut ctrl, &mut trace)
         .unwrap();

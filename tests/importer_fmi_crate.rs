@@ -85,7 +85,7 @@ fn closed_loop_through_the_fmi_crate(payload: f64) -> Vec<[f64; 3]> {
     let closed_loop =
         Cosim::cosim(H, |n| Ok(vrs(&pi, &[n])[0]), |n| Ok(vrs(&ci, &[n])[0])).unwrap();
     // u_max: only the metrics need it.
-    let mut trace = Trace::nan_filled(H, STEPS as f64 * H, f64::NAN);
+    let mut trace = Trace::new(H, STEPS as f64 * H, f64::NAN);
     assert_eq!(trace.ctrl.len(), STEPS);
     closed_loop
         .record(Master::GaussSeidel, &mut plant, &mut ctrl, &mut trace)
@@ -110,7 +110,7 @@ fn closed_loop_in_process(payload: f64) -> Vec<[f64; 3]> {
     ctrl.enter_initialization_mode().unwrap();
     ctrl.exit_initialization_mode().unwrap();
     let closed_loop = Cosim::cosim(H, |n| Ok(vr_of::<P>(n)), |n| Ok(vr_of::<C>(n))).unwrap();
-    let mut trace = Trace::nan_filled(H, STEPS as f64 * H, f64::NAN);
+    let mut trace = Trace::new(H, STEPS as f64 * H, f64::NAN);
     closed_loop
         .record(
             Master::GaussSeidel,

@@ -223,29 +223,44 @@ pub struct Trace {
     pub ctrl: Vec<[f64; 12]>,
 }
 
+/// A page as the kernel maps it on first touch (at least: larger pages are touched more often).
+const PAGE: usize = 4096;
+
+/// `n` rows of zeros with every page already touched. A zeroed buffer comes from calloc as
+/// untouched pages, and the kernel's first-touch faults (≈ 2,000 for the 8.6 MB of a trace at 4 s
+/// and h = 1e-4) would land inside the timed loop; `cosim.run` fills its logs beforehand, so the
+/// two loop times compare like with like. One store per page does that without filling every row
+/// (the loop writes each row anyway); its value is hidden from the compiler, which could
+/// otherwise drop a store of zero into calloc's zeros.
+fn touched_rows<const N: usize>(n: usize) -> Vec<[f64; N]> {
+    let mut rows = vec![[0.0; N]; n];
+    let per_page = (PAGE / std::mem::size_of::<[f64; N]>()).max(1);
+    for row in rows.iter_mut().step_by(per_page) {
+        row[0] = std::hint::black_box(0.0);
+    }
+    rows
+}
+
 impl Trace {
-    /// round(t_end / h) rows, NaN-filled, which also touches every page now: a zero-filled
-    /// buffer would come from calloc as untouched pages, and the kernel's first-touch faults
-    /// (≈ 2,000 for these 8.6 MB at 4 s and h = 1e-4) would land inside a timed loop. `cosim.run`
-    /// fills its logs the same way, so the two loop times compare like with like.
-    pub fn nan_filled(h: f64, t_end: f64, u_max: f64) -> Trace {
+    /// round(t_end / h) rows of zeros, their pages touched now ([`touched_rows`]).
+    pub fn new(h: f64, t_end: f64, u_max: f64) -> Trace {
         let n = (t_end / h).round() as usize;
         Trace {
             h,
             t_end,
             u_max,
-            plant: vec![[f64::NAN; 15]; n],
-            ctrl: vec![[f64::NAN; 12]; n],
+            plant: touched_rows(n),
+            ctrl: touched_rows(n),
         }
     }
 
     /// This trace's buffers for another run: its pages are touched already, so only rows it
-    /// lacks are filled. The rows it keeps hold the last run's values until overwritten, and a
-    /// successful run overwrites every row (a failed run's trace is not read).
+    /// lacks are filled (with zeros). The rows it keeps hold the last run's values until
+    /// overwritten, and a successful run overwrites every row (a failed run's trace is not read).
     pub fn reused(mut self, h: f64, t_end: f64, u_max: f64) -> Trace {
         let n = (t_end / h).round() as usize;
-        self.plant.resize(n, [f64::NAN; 15]);
-        self.ctrl.resize(n, [f64::NAN; 12]);
+        self.plant.resize(n, [0.0; 15]);
+        self.ctrl.resize(n, [0.0; 12]);
         Trace {
             h,
             t_end,
@@ -383,7 +398,7 @@ mod tests {
             f64::MAX,
         ];
         let (h, n) = (1e-4, awkward.len());
-        let mut tr = Trace::nan_filled(h, n as f64 * h, 1.0);
+        let mut tr = Trace::new(h, n as f64 * h, 1.0);
         assert_eq!(tr.ctrl.len(), n);
         for (k, &x) in awkward.iter().enumerate() {
             tr.plant[k] = [x; 15];

@@ -90,7 +90,7 @@ pub fn run(
     let closed_loop = Cosim::cosim(sc.h, |n| plant.real_vr(n), |n| ctrl.real_vr(n))?;
     let mut trace = match spare {
         Some(spare) => spare.reused(sc.h, sc.t_end, u_max),
-        None => Trace::nan_filled(sc.h, sc.t_end, u_max),
+        None => Trace::new(sc.h, sc.t_end, u_max),
     };
     let init_s = started.elapsed().as_secs_f64();
 
