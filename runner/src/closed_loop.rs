@@ -113,20 +113,16 @@ impl<const NY: usize, const NX: usize, const NC: usize, const NU: usize>
     {
         assert_eq!(plant_log.len(), ctrl_log.len(), "one row of each per step");
         let rows = plant_log.iter_mut().zip(ctrl_log).enumerate();
-        // A copy on this stack frame: its references and h sit at fixed offsets from the stack
-        // pointer, where the loop addresses them directly, instead of addresses derived from
-        // `self` that the loop would keep in registers and spill around every call.
-        let this = self.clone();
         // One loop per ordering: the step inlined with its master a constant.
         match master {
             Master::GaussSeidel => {
                 for (k, (py, cy)) in rows {
-                    this.step(Master::GaussSeidel, plant, ctrl, k, py, cy)?;
+                    self.step(Master::GaussSeidel, plant, ctrl, k, py, cy)?;
                 }
             }
             Master::Jacobi => {
                 for (k, (py, cy)) in rows {
-                    this.step(Master::Jacobi, plant, ctrl, k, py, cy)?;
+                    self.step(Master::Jacobi, plant, ctrl, k, py, cy)?;
                 }
             }
         }
