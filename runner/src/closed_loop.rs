@@ -58,8 +58,12 @@ impl<const NY: usize, const NX: usize, const NC: usize, const NU: usize>
     ClosedLoop<NY, NX, NC, NU>
 {
     /// Communication step k, from t_k = k·h to t_k + h: the plant's outputs at t_k are left in
-    /// `plant_row`, the controller's of sample k in `ctrl_row`.
-    #[inline]
+    /// `plant_row`, the controller's of sample k in `ctrl_row`. Always inlined: [`run`]'s loop
+    /// then keeps the step's state in registers and branches on each call's status directly,
+    /// instead of a call per step and its `Result` returned through memory.
+    ///
+    /// [`run`]: ClosedLoop::run
+    #[inline(always)]
     pub fn step<P, C>(
         &self,
         master: Master,
@@ -219,29 +223,44 @@ pub struct Trace {
     pub ctrl: Vec<[f64; 12]>,
 }
 
+/// A page as the kernel maps it on first touch (at least: larger pages are touched more often).
+const PAGE: usize = 4096;
+
+/// `n` rows of zeros with every page already touched. A zeroed buffer comes from calloc as
+/// untouched pages, and the kernel's first-touch faults (≈ 2,000 for the 8.6 MB of a trace at 4 s
+/// and h = 1e-4) would land inside the timed loop; `cosim.run` fills its logs beforehand, so the
+/// two loop times compare like with like. One store per page does that without filling every row
+/// (the loop writes each row anyway); its value is hidden from the compiler, which could
+/// otherwise drop a store of zero into calloc's zeros.
+fn touched_rows<const N: usize>(n: usize) -> Vec<[f64; N]> {
+    let mut rows = vec![[0.0; N]; n];
+    let per_page = (PAGE / std::mem::size_of::<[f64; N]>()).max(1);
+    for row in rows.iter_mut().step_by(per_page) {
+        row[0] = std::hint::black_box(0.0);
+    }
+    rows
+}
+
 impl Trace {
-    /// round(t_end / h) rows, NaN-filled, which also touches every page now: a zero-filled
-    /// buffer would come from calloc as untouched pages, and the kernel's first-touch faults
-    /// (≈ 2,000 for these 8.6 MB at 4 s and h = 1e-4) would land inside a timed loop. `cosim.run`
-    /// fills its logs the same way, so the two loop times compare like with like.
-    pub fn nan_filled(h: f64, t_end: f64, u_max: f64) -> Trace {
+    /// round(t_end / h) rows of zeros, their pages touched now ([`touched_rows`]).
+    pub fn new(h: f64, t_end: f64, u_max: f64) -> Trace {
         let n = (t_end / h).round() as usize;
         Trace {
             h,
             t_end,
             u_max,
-            plant: vec![[f64::NAN; 15]; n],
-            ctrl: vec![[f64::NAN; 12]; n],
+            plant: touched_rows(n),
+            ctrl: touched_rows(n),
         }
     }
 
     /// This trace's buffers for another run: its pages are touched already, so only rows it
-    /// lacks are filled. The rows it keeps hold the last run's values until overwritten, and a
-    /// successful run overwrites every row (a failed run's trace is not read).
+    /// lacks are filled (with zeros). The rows it keeps hold the last run's values until
+    /// overwritten, and a successful run overwrites every row (a failed run's trace is not read).
     pub fn reused(mut self, h: f64, t_end: f64, u_max: f64) -> Trace {
         let n = (t_end / h).round() as usize;
-        self.plant.resize(n, [f64::NAN; 15]);
-        self.ctrl.resize(n, [f64::NAN; 12]);
+        self.plant.resize(n, [0.0; 15]);
+        self.ctrl.resize(n, [0.0; 12]);
         Trace {
             h,
             t_end,
@@ -268,41 +287,46 @@ pub struct Metrics {
 }
 
 pub fn metrics(tr: &Trace) -> Metrics {
-    let n = tr.ctrl.len();
-    let mut m = Metrics {
-        max_error_deg: [0.0; 3],
-        rms_error_deg: [0.0; 3],
-        final_error_deg: [f64::NAN; 3],
-        tv_u_per_s: [0.0; 3],
-        time_at_limit_s: [0.0; 3],
-    };
-    // One pass over the rows, the three joints side by side (each joint's sums in row order,
-    // as `cosim.metrics` adds them).
+    // One pass over the rows, the three joints side by side, each joint's sums in row order as
+    // `cosim.metrics` adds them; the sums in locals (registers), written to the result once.
     let limit = tr.u_max * (1.0 - 1e-12);
-    let mut sq = [0.0; 3];
+    let mut max = [0.0f64; 3];
+    let mut sq = [0.0f64; 3];
+    let mut tv = [0.0f64; 3];
     let mut at_limit = [0usize; 3];
-    let mut previous: Option<&[f64; 12]> = None;
-    for row in &tr.ctrl {
+    let mut final_error = [f64::NAN; 3];
+    let mut add = |row: &[f64; 12]| {
         for i in 0..3 {
             let e = deg(row[9 + i]).abs();
-            m.max_error_deg[i] = m.max_error_deg[i].max(e);
+            // f64::max(max, e) for a running maximum that is never NaN (it starts at 0): e
+            // when larger, the maximum when not (NaN e included); one maxsd.
+            max[i] = if e > max[i] { e } else { max[i] };
             sq[i] += e * e;
             at_limit[i] += usize::from(row[i].abs() >= limit);
-            if let Some(before) = previous {
-                m.tv_u_per_s[i] += (row[i] - before[i]).abs();
+        }
+    };
+    if let Some((first, rest)) = tr.ctrl.split_first() {
+        add(first);
+        let mut before = first;
+        for row in rest {
+            add(row);
+            for i in 0..3 {
+                tv[i] += (row[i] - before[i]).abs();
             }
+            before = row;
         }
-        previous = Some(row);
-    }
-    for i in 0..3 {
-        m.rms_error_deg[i] = (sq[i] / n as f64).sqrt();
-        if let Some(last) = tr.ctrl.last() {
-            m.final_error_deg[i] = deg(last[9 + i]).abs();
+        for i in 0..3 {
+            final_error[i] = deg(before[9 + i]).abs();
         }
-        m.tv_u_per_s[i] /= tr.t_end;
-        m.time_at_limit_s[i] = at_limit[i] as f64 * tr.h;
     }
-    m
+    let n = tr.ctrl.len() as f64;
+    Metrics {
+        max_error_deg: max,
+        rms_error_deg: sq.map(|s| (s / n).sqrt()),
+        final_error_deg: final_error,
+        tv_u_per_s: tv.map(|v| v / tr.t_end),
+        time_at_limit_s: at_limit.map(|c| c as f64 * tr.h),
+    }
 }
 
 /// The CSV's columns, as `cosim.write_csv` names them: t, θ, θd, e (deg), u, σ (V), p_L (bar).
@@ -374,7 +398,7 @@ mod tests {
             f64::MAX,
         ];
         let (h, n) = (1e-4, awkward.len());
-        let mut tr = Trace::nan_filled(h, n as f64 * h, 1.0);
+        let mut tr = Trace::new(h, n as f64 * h, 1.0);
         assert_eq!(tr.ctrl.len(), n);
         for (k, &x) in awkward.iter().enumerate() {
             tr.plant[k] = [x; 15];
