@@ -8,6 +8,9 @@ use crate::closed_loop::{Cosim, Master, Trace};
 use crate::fmu::{Fmu, Instance};
 use crate::initialized::{new_controller, InitializedControllers};
 
+/// The most steps one run takes (its trace: 216 bytes a step).
+pub const MAX_STEPS: usize = 50_000_000;
+
 pub const LAWS: [(&str, i32); 3] = [("pismc_continuous", 1), ("pismc_sign", 2), ("ijc", 3)];
 
 #[derive(Clone, Debug)]
@@ -68,6 +71,15 @@ pub fn run(
         return Err(format!(
             "h = {} and t_end = {} must be positive and finite",
             sc.h, sc.t_end
+        ));
+    }
+    // The trace keeps every step's row (27 Reals): refuse a run whose rows cannot be held,
+    // rather than die allocating them (a tiny h overflows the capacity).
+    let steps = (sc.t_end / sc.h).round();
+    if steps > MAX_STEPS as f64 {
+        return Err(format!(
+            "t_end / h = {steps:e} steps: the runner keeps a row of 27 Reals per step and takes at most {MAX_STEPS} steps ({:.1} GB); take a longer h or a shorter t_end",
+            (MAX_STEPS * 27 * 8) as f64 / 1e9
         ));
     }
     let started = Instant::now();

@@ -114,7 +114,8 @@ def test_batch_mode_reuses_the_controller_design_with_the_same_bits(fmus, runner
 def test_bad_arguments_fail_with_a_message(fmus, runner):
     plant, ctrl = fmus
     for args, text in [(["--law", "pid"], "law must be one of"), (["--h", "-1"], "positive"),
-                       (["--bogus", "1"], "unknown option"), (["--set-plant", "payload"], "NAME=VALUE")]:
+                       (["--bogus", "1"], "unknown option"), (["--set-plant", "payload"], "NAME=VALUE"),
+                       (["--h", "1e-300", "--t-end", "0.01"], "at most 50000000 steps")]:
         proc = native(runner, plant, ctrl, *args, check=False)
         assert proc.returncode == 2, args
         assert text in proc.stderr, (args, proc.stderr)

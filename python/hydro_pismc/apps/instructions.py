@@ -71,10 +71,12 @@ def per_step(steps: tuple[int, int]) -> dict[str, float]:
     return {k: (b[k] - a[k]) / (steps[1] - steps[0]) for k in a}
 
 
-def native_runner_per_step(t_ends: tuple[float, float] = (0.1, 0.3), h: float = 1e-4) -> float:
+def native_runner_per_step(t_ends: tuple[float, float] = (0.3, 0.5), h: float = 1e-4) -> float:
     """Instructions per closed-loop step of the native runner over the packaged FMUs (dist/):
     the same loop through the C ABI and the `fmi` crate, as an importer pays it (the difference
-    of two run lengths cancels unzipping and initialization)."""
+    of two run lengths cancels unzipping and initialization). Both runs' traces are above glibc's
+    mmap threshold, so their zeroed allocation costs the same (a 0.1 s trace is memset by
+    calloc, which flattered a 0.1/0.3 s difference by about 67 per step)."""
     subprocess.run(["cargo", "build", "--release", "--quiet", "-p", "hydro_pismc_runner"], cwd=ROOT, check=True)
     runner = CARGO_TARGET / "release" / "hydro-pismc-run"
     totals = []
