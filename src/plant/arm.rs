@@ -87,13 +87,15 @@ impl PoseTrig {
 /// series to δ⁶ leave a remainder below δ⁸/8! < 1e-19.
 #[inline]
 fn shifted(s: f64, c: f64, delta: f64) -> Option<(f64, f64)> {
-    if delta.abs() > NEAR || delta.is_nan() {
-        return None;
+    // One compare: a NaN δ is not within NEAR either, and gets None.
+    if delta.abs() <= NEAR {
+        let d2 = delta * delta;
+        let cos_d = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)));
+        let sin_d = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))));
+        Some((s * cos_d + c * sin_d, c * cos_d - s * sin_d))
+    } else {
+        None
     }
-    let d2 = delta * delta;
-    let cos_d = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)));
-    let sin_d = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))));
-    Some((s * cos_d + c * sin_d, c * cos_d - s * sin_d))
 }
 
 /// The sines and cosines §2 uses (s2, c2, s23, c23, s3, c3), computed once per evaluation.
