@@ -22,7 +22,7 @@
 //! them: the registry allocates nothing itself, so a host that unloads the library leaks nothing
 //! of ours. At most [`CAPACITY`] instances live at once; one more is refused by name.
 
-use std::any::Any;
+use std::any::{Any, TypeId};
 use std::cell::Cell;
 use std::sync::atomic::{fence, AtomicU32, AtomicU64, Ordering};
 use std::sync::{Mutex, MutexGuard, TryLockError};
@@ -39,10 +39,36 @@ pub const CAPACITY: usize = 1 << 16;
 /// array then lives in .bss, not as 8 MiB of initialized data in the binary).
 const NO_SLOT: u32 = 0;
 
-/// What a slot holds while an instance lives in it: the token and the type-erased instance.
+/// What a slot holds while an instance lives in it: the token and the type-erased instance,
+/// with its type's id read once at insert, so that the per-call type test is a compare, not a
+/// call through the `Any` vtable.
 struct Occupant {
     token: u64,
+    type_id: TypeId,
     instance: Box<dyn Any + Send>,
+}
+
+impl Occupant {
+    fn new<T: Any + Send>(token: u64, instance: T) -> Self {
+        Occupant {
+            token,
+            type_id: TypeId::of::<T>(),
+            instance: Box::new(instance),
+        }
+    }
+
+    /// The instance, if it is a `T`.
+    #[inline(always)]
+    fn get_mut<T: Any>(&mut self) -> Option<&mut T> {
+        if self.type_id != TypeId::of::<T>() {
+            return None;
+        }
+        let instance: *mut (dyn Any + Send) = &mut *self.instance;
+        // SAFETY: `type_id` is the id of the type boxed in `instance` (both set together, by
+        // `Occupant::new` only, and never changed), so the box holds a `T`; the cast drops the
+        // vtable and keeps the data pointer, as `downcast_mut` does after its own (vtable) test.
+        Some(unsafe { &mut *instance.cast::<T>() })
+    }
 }
 
 struct Slot {
@@ -199,10 +225,7 @@ pub fn insert_with<T: Any + Send>(
         generation = base.wrapping_add(slot.uses.fetch_add(1, Ordering::Relaxed)) & GENERATION_MASK;
     }
     let token = (generation << INDEX_BITS) | index as u64;
-    *lock(slot) = Some(Occupant {
-        token,
-        instance: Box::new(make(token)),
-    });
+    *lock(slot) = Some(Occupant::new(token, make(token)));
     *slot.reporter.lock().unwrap_or_else(|e| e.into_inner()) = Some((token, reporter));
     slot.token.store(token, Ordering::Release);
     Ok(token)
@@ -224,8 +247,7 @@ impl<T: Any + Send> Access<'_, T> {
             .and_then(|g| g.as_mut())
             .expect("an Access always holds its occupant");
         occupant
-            .instance
-            .downcast_mut::<T>()
+            .get_mut::<T>()
             .expect("an Access is created only for the occupant's type")
     }
 }
@@ -248,15 +270,15 @@ impl<T> Drop for Access<'_, T> {
 pub fn access<T: Any + Send>(token: u64) -> Result<Access<'static, T>, Refusal> {
     let access = lock_live::<T>(token)?;
     match access.guard.as_ref().and_then(|g| g.as_ref()) {
-        Some(o) if o.instance.is::<T>() => Ok(access),
+        Some(o) if o.type_id == TypeId::of::<T>() => Ok(access),
         _ => Err(Refusal::Unknown),
     }
 }
 
 /// Runs `f` on the instance behind `token`, locked for the call (as [`access`] locks it), or
-/// says why not. The per-call path of the ABI: inlined, the type tested once (by the downcast),
-/// and the release done by two small guards instead of an `Access` (whose drop LLVM keeps out
-/// of line), in `Access`'s order: mutex unlocked, then a requested free done.
+/// says why not. The per-call path of the ABI: inlined, the type tested once (against the id
+/// stored at insert), and the release done by two small guards instead of an `Access` (whose
+/// drop LLVM keeps out of line), in `Access`'s order: mutex unlocked, then a requested free done.
 #[inline]
 pub fn with<T: Any + Send, R>(token: u64, f: impl FnOnce(&mut T) -> R) -> Result<R, Refusal> {
     let slot = slot((token & INDEX_MASK) as usize).ok_or(Refusal::Unknown)?;
@@ -274,7 +296,7 @@ pub fn with<T: Any + Send, R>(token: u64, f: impl FnOnce(&mut T) -> R) -> Result
     let instance = guard
         .as_mut()
         .filter(|o| o.token == token)
-        .and_then(|o| o.instance.downcast_mut::<T>())
+        .and_then(|o| o.get_mut::<T>())
         .ok_or(Refusal::Unknown)?;
     Ok(f(instance))
 }
@@ -392,7 +414,7 @@ fn take_occupant<T: Any + Send>(
     token: u64,
 ) -> Result<Freed<T>, Refusal> {
     match guard.as_ref() {
-        Some(o) if o.token == token && o.instance.is::<T>() => {}
+        Some(o) if o.token == token && o.type_id == TypeId::of::<T>() => {}
         // Freed meanwhile by the call that held it (a deferred free), or another model's.
         _ => return Err(Refusal::Unknown),
     }
