@@ -11,11 +11,12 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The files with `unsafe`, as the README lists them (here sorted).
-const UNSAFE_FILES: [&str; 4] = [
+const UNSAFE_FILES: [&str; 5] = [
     "benches/batches.rs",
     "src/fmi/abi.rs",
     "src/fmi/abi3.rs",
     "src/fmi/logging.rs",
+    "src/fmi/registry.rs",
 ];
 
 /// Physics and control: plain Rust, no `unsafe` at all.

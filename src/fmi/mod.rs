@@ -1,10 +1,10 @@
 //! The one FMI 2.0 Co-Simulation layer every FMU of this project uses.
 //!
-//! - [`abi`]: the exported C functions (`export_fmu!`); with [`abi3`] and [`logging`], the only
-//!   `unsafe` code.
+//! - [`abi`]: the exported C functions (`export_fmu!`); with [`abi3`], [`logging`] and
+//!   [`registry`], the only `unsafe` code.
 //! - [`abi3`], [`fmi3`]: the FMI 3.0 twin of the ABI (`export_fmu3!`) over the same instances.
-//! - [`registry`]: the live instances behind the handles, one call at a time each (safe Rust: a
-//!   handle is a token looked up, never an address read).
+//! - [`registry`]: the live instances behind the handles, one call at a time each (a handle is a
+//!   token looked up, never an address read; its `unsafe` is its try-lock and downcast).
 //! - [`instance`]: one instance's state machine, value dispatch and FMU-state handling.
 //! - [`state_machine`]: the table of which call each state allows.
 //! - [`declare`]: the words each FMU's interface is declared in (build.rs generates from them).

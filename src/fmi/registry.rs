@@ -2,7 +2,8 @@
 //! reading memory behind a caller's pointer.
 //!
 //! A handle is an opaque token, not an address: `generation << 24 | slot index`. The slot holds
-//! the instance behind a mutex together with the token it was created under, so
+//! the instance behind a lock that is only ever tried, together with the token it was created
+//! under and its type, so
 //! - a stale handle (its instance freed, the slot perhaps reused) carries an older generation and
 //!   is refused, however many instances came since;
 //! - a handle of another FMU library loaded in the same process (even one with the same GUID)
@@ -10,7 +11,7 @@
 //!   instances have another type (the probability that a foreign token matches a live one is
 //!   below 2⁻³⁹ per call);
 //! - a call on an instance that is already inside a call, from another thread or re-entered from
-//!   the host's logger callback, finds the mutex taken and is refused ([`Refusal::Busy`]) instead of
+//!   the host's logger callback, finds the lock taken and is refused ([`Refusal::Busy`]) instead of
 //!   racing; the thread inside the logger callback is noted only while the callback runs
 //!   ([`CallingBack`]), the one way a call can come back on the same thread, so that the per-call
 //!   path reads no thread id;
@@ -21,11 +22,16 @@
 //! so only the pages of slots in use are ever touched) and the free list is threaded through
 //! them: the registry allocates nothing itself, so a host that unloads the library leaks nothing
 //! of ours. At most [`CAPACITY`] instances live at once; one more is refused by name.
+//!
+//! Its `unsafe` is that lock's (an atomic flag over an `UnsafeCell`: std's `Mutex` costs a call
+//! poison bookkeeping it never needs) and the downcast after the inline type test.
 
 use std::any::{Any, TypeId};
-use std::cell::Cell;
-use std::sync::atomic::{fence, AtomicU32, AtomicU64, Ordering};
-use std::sync::{Mutex, MutexGuard, TryLockError};
+use std::cell::{Cell, UnsafeCell};
+use std::marker::PhantomData;
+use std::ops::{Deref, DerefMut};
+use std::sync::atomic::{fence, AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::Mutex;
 
 use super::logging::Logger;
 
@@ -71,8 +77,73 @@ impl Occupant {
     }
 }
 
+/// A lock that is only ever tried: a busy instance is refused, never waited for, so it needs
+/// no wait queue, and no poison flag (a panic is always caught inside the locked region).
+struct TryLock<T> {
+    taken: AtomicBool,
+    value: UnsafeCell<T>,
+}
+
+// SAFETY: `value` is reached only through a `TryGuard`, and at most one guard exists at a time
+// (`taken` is set by the swap that makes it and cleared when it drops), so one thread at a time
+// uses the value: sharing the lock moves a `T` between threads, which `T: Send` allows.
+unsafe impl<T: Send> Sync for TryLock<T> {}
+
+impl<T> TryLock<T> {
+    const fn new(value: T) -> Self {
+        TryLock {
+            taken: AtomicBool::new(false),
+            value: UnsafeCell::new(value),
+        }
+    }
+
+    /// The value, unless a guard of it is alive. Acquire: sees what the last guard wrote.
+    #[inline(always)]
+    fn try_lock(&self) -> Option<TryGuard<'_, T>> {
+        if self.taken.swap(true, Ordering::Acquire) {
+            return None;
+        }
+        Some(TryGuard {
+            lock: self,
+            _value: PhantomData,
+        })
+    }
+}
+
+/// The value of a [`TryLock`], exclusively (like a `&mut T`, so `Send`/`Sync` as that is).
+struct TryGuard<'a, T> {
+    lock: &'a TryLock<T>,
+    _value: PhantomData<&'a mut T>,
+}
+
+impl<T> Deref for TryGuard<'_, T> {
+    type Target = T;
+    #[inline(always)]
+    fn deref(&self) -> &T {
+        // SAFETY: this guard is the only one (see `TryLock`'s `Sync`), so nothing else reads or
+        // writes the value while the borrow, bounded by the guard's, lasts.
+        unsafe { &*self.lock.value.get() }
+    }
+}
+
+impl<T> DerefMut for TryGuard<'_, T> {
+    #[inline(always)]
+    fn deref_mut(&mut self) -> &mut T {
+        // SAFETY: as in `deref`; `&mut self` makes this the one borrow through the guard.
+        unsafe { &mut *self.lock.value.get() }
+    }
+}
+
+impl<T> Drop for TryGuard<'_, T> {
+    /// Release: the next guard's Acquire sees what this one wrote.
+    #[inline(always)]
+    fn drop(&mut self) {
+        self.lock.taken.store(false, Ordering::Release);
+    }
+}
+
 struct Slot {
-    occupant: Mutex<Option<Occupant>>,
+    occupant: TryLock<Option<Occupant>>,
     /// The token of the live occupant (0 when empty): answers "stale or busy?" without the lock.
     token: AtomicU64,
     /// The token whose free was requested while its instance was busy.
@@ -91,7 +162,7 @@ struct Slot {
 impl Slot {
     const fn new() -> Self {
         Slot {
-            occupant: Mutex::new(None),
+            occupant: TryLock::new(None),
             token: AtomicU64::new(0),
             free_requested: AtomicU64::new(0),
             owner: AtomicU64::new(0),
@@ -146,9 +217,15 @@ fn slot(index: usize) -> Option<&'static Slot> {
     SLOTS.get(index)
 }
 
-fn lock(slot: &Slot) -> MutexGuard<'_, Option<Occupant>> {
-    // A panic is always caught inside the locked region, so poison only means "a call failed".
-    slot.occupant.lock().unwrap_or_else(|e| e.into_inner())
+/// The occupant of a slot just taken off the free list: only the call that freed it (about to
+/// let go) or a stale handle's call (which lets go as soon as it sees the token) can hold it.
+fn lock_free_slot(slot: &Slot) -> TryGuard<'_, Option<Occupant>> {
+    loop {
+        if let Some(guard) = slot.occupant.try_lock() {
+            return guard;
+        }
+        std::thread::yield_now();
+    }
 }
 
 /// An id per thread, for "in use by another thread" against "re-entered on this thread".
@@ -225,7 +302,7 @@ pub fn insert_with<T: Any + Send>(
         generation = base.wrapping_add(slot.uses.fetch_add(1, Ordering::Relaxed)) & GENERATION_MASK;
     }
     let token = (generation << INDEX_BITS) | index as u64;
-    *lock(slot) = Some(Occupant::new(token, make(token)));
+    *lock_free_slot(slot) = Some(Occupant::new(token, make(token)));
     *slot.reporter.lock().unwrap_or_else(|e| e.into_inner()) = Some((token, reporter));
     slot.token.store(token, Ordering::Release);
     Ok(token)
@@ -235,7 +312,7 @@ pub fn insert_with<T: Any + Send>(
 pub struct Access<'a, T> {
     slot: &'static Slot,
     token: u64,
-    guard: Option<MutexGuard<'a, Option<Occupant>>>,
+    guard: Option<TryGuard<'a, Option<Occupant>>>,
     _type: std::marker::PhantomData<T>,
 }
 
@@ -258,7 +335,7 @@ impl<T> Drop for Access<'_, T> {
         drop(self.guard.take());
         // A free requested during the call is carried out now (see `free`). The fence pairs with
         // the one in `free`: either this load sees the request, or `free`'s second try_lock sees
-        // the mutex unlocked (a store-buffering pattern, which only SeqCst fences rule out).
+        // the lock released (a store-buffering pattern, which only SeqCst fences rule out).
         fence(Ordering::SeqCst);
         if self.slot.free_requested.load(Ordering::Relaxed) == self.token {
             remove_if_idle(self.slot, self.token);
@@ -278,7 +355,7 @@ pub fn access<T: Any + Send>(token: u64) -> Result<Access<'static, T>, Refusal> 
 /// Runs `f` on the instance behind `token`, locked for the call (as [`access`] locks it), or
 /// says why not. The per-call path of the ABI: inlined, the type tested once (against the id
 /// stored at insert), and the release done by two small guards instead of an `Access` (whose
-/// drop LLVM keeps out of line), in `Access`'s order: mutex unlocked, then a requested free done.
+/// drop LLVM keeps out of line), in `Access`'s order: lock released, then a requested free done.
 #[inline]
 pub fn with<T: Any + Send, R>(token: u64, f: impl FnOnce(&mut T) -> R) -> Result<R, Refusal> {
     let slot = slot((token & INDEX_MASK) as usize).ok_or(Refusal::Unknown)?;
@@ -287,10 +364,8 @@ pub fn with<T: Any + Send, R>(token: u64, f: impl FnOnce(&mut T) -> R) -> Result
     }
     // Locals drop in reverse order of declaration: `guard`, then `_free`.
     let _free: FreeIfRequested;
-    let mut guard = match slot.occupant.try_lock() {
-        Ok(g) => g,
-        Err(TryLockError::Poisoned(e)) => e.into_inner(),
-        Err(TryLockError::WouldBlock) => return Err(busy(slot)),
+    let Some(mut guard) = slot.occupant.try_lock() else {
+        return Err(busy(slot));
     };
     _free = FreeIfRequested { slot, token };
     let instance = guard
@@ -351,10 +426,8 @@ fn lock_live<T>(token: u64) -> Result<Access<'static, T>, Refusal> {
     if token == 0 || slot.token.load(Ordering::Acquire) != token {
         return Err(Refusal::Unknown);
     }
-    let guard = match slot.occupant.try_lock() {
-        Ok(g) => g,
-        Err(TryLockError::Poisoned(e)) => e.into_inner(),
-        Err(TryLockError::WouldBlock) => return Err(busy(slot)),
+    let Some(guard) = slot.occupant.try_lock() else {
+        return Err(busy(slot));
     };
     if guard.as_ref().is_none_or(|o| o.token != token) {
         return Err(Refusal::Unknown);
@@ -391,26 +464,22 @@ pub fn free<T: Any + Send>(token: u64) -> Result<Freed<T>, Refusal> {
     if token == 0 || slot.token.load(Ordering::Acquire) != token {
         return Err(Refusal::Unknown);
     }
+    if let Some(mut guard) = slot.occupant.try_lock() {
+        return take_occupant(slot, &mut guard, token);
+    }
+    slot.free_requested.store(token, Ordering::Relaxed);
+    fence(Ordering::SeqCst);
+    // The call may have ended between the failed lock and the request: then nobody else will
+    // see the request, so try once more.
     match slot.occupant.try_lock() {
-        Ok(mut guard) => take_occupant(slot, &mut guard, token),
-        Err(TryLockError::Poisoned(e)) => take_occupant(slot, &mut e.into_inner(), token),
-        Err(TryLockError::WouldBlock) => {
-            slot.free_requested.store(token, Ordering::Relaxed);
-            fence(Ordering::SeqCst);
-            // The call may have ended between the failed lock and the request: then nobody
-            // else will see the request, so try once more.
-            match slot.occupant.try_lock() {
-                Ok(mut guard) => take_occupant(slot, &mut guard, token),
-                Err(TryLockError::Poisoned(e)) => take_occupant(slot, &mut e.into_inner(), token),
-                Err(TryLockError::WouldBlock) => Ok(Freed::Deferred),
-            }
-        }
+        Some(mut guard) => take_occupant(slot, &mut guard, token),
+        None => Ok(Freed::Deferred),
     }
 }
 
 fn take_occupant<T: Any + Send>(
     slot: &'static Slot,
-    guard: &mut MutexGuard<'_, Option<Occupant>>,
+    guard: &mut TryGuard<'_, Option<Occupant>>,
     token: u64,
 ) -> Result<Freed<T>, Refusal> {
     match guard.as_ref() {
@@ -431,7 +500,7 @@ fn take_occupant<T: Any + Send>(
 #[cold]
 #[inline(never)]
 fn remove_if_idle(slot: &'static Slot, token: u64) {
-    let Ok(mut guard) = slot.occupant.try_lock() else {
+    let Some(mut guard) = slot.occupant.try_lock() else {
         return; // another call got in first; its own exit will see the request
     };
     if guard.as_ref().is_some_and(|o| o.token == token) {
