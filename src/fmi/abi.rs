@@ -124,11 +124,19 @@ pub(super) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result
         return Ok(&[]);
     }
     if ptr.is_null() {
-        return Err(format!("{what} is NULL but its count is {n}").into());
+        return Err(null_array(what, n));
     }
     // SAFETY: `ptr` is non-NULL and `n > 0` (both checked above); the caller guarantees `n`
     // initialized, aligned `T` behind it, unwritten for `'a` (this function's contract).
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
+}
+
+/// The refusal of a NULL array with a count (out of line: the names it needs are then loaded
+/// only when it happens).
+#[cold]
+#[inline(never)]
+fn null_array(what: &str, n: usize) -> Failure {
+    format!("{what} is NULL but its count is {n}").into()
 }
 
 /// The caller's output array `ptr[0..n]`, as `MaybeUninit<T>`: the standard does not ask the
@@ -147,7 +155,7 @@ pub(super) unsafe fn slice_mut<'a, T>(
         return Ok(&mut []);
     }
     if ptr.is_null() {
-        return Err(format!("{what} is NULL but its count is {n}").into());
+        return Err(null_array(what, n));
     }
     // SAFETY: `ptr` is non-NULL and `n > 0` (both checked above); the caller guarantees room for
     // `n` aligned `T` behind it, used by nothing else for `'a` (this function's contract).
