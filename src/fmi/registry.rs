@@ -41,6 +41,8 @@ const INDEX_MASK: u64 = (1 << INDEX_BITS) - 1;
 const GENERATION_MASK: u64 = (1 << 39) - 1;
 /// Live instances at once per library.
 pub const CAPACITY: usize = 1 << 16;
+// `slot_of` masks an index with `CAPACITY - 1`.
+const _: () = assert!(CAPACITY.is_power_of_two() && CAPACITY <= 1 << INDEX_BITS);
 /// Free-list links hold index + 1, so 0 is "none" and every slot starts as all zero bytes (the
 /// array then lives in .bss, not as 8 MiB of initialized data in the binary).
 const NO_SLOT: u32 = 0;
@@ -213,8 +215,12 @@ pub(crate) fn unpredictable(address: usize) -> u64 {
     z
 }
 
-fn slot(index: usize) -> Option<&'static Slot> {
-    SLOTS.get(index)
+/// The slot `token` names. The index bits above [`CAPACITY`] are masked off, not tested (no
+/// bounds check per call): a live token has none set, so the token compare that follows every
+/// lookup refuses a handle that has.
+#[inline(always)]
+fn slot_of(token: u64) -> &'static Slot {
+    &SLOTS[token as usize & (CAPACITY - 1)]
 }
 
 /// The occupant of a slot just taken off the free list: only the call that freed it (about to
@@ -358,7 +364,7 @@ pub fn access<T: Any + Send>(token: u64) -> Result<Access<'static, T>, Refusal> 
 /// drop LLVM keeps out of line), in `Access`'s order: lock released, then a requested free done.
 #[inline]
 pub fn with<T: Any + Send, R>(token: u64, f: impl FnOnce(&mut T) -> R) -> Result<R, Refusal> {
-    let slot = slot((token & INDEX_MASK) as usize).ok_or(Refusal::Unknown)?;
+    let slot = slot_of(token);
     if token == 0 || slot.token.load(Ordering::Acquire) != token {
         return Err(Refusal::Unknown);
     }
@@ -388,8 +394,8 @@ pub struct CallingBack {
 impl CallingBack {
     /// Marks `token`'s slot (0, or a token no longer live: nothing is marked).
     pub fn enter(token: u64) -> CallingBack {
-        let slot = slot((token & INDEX_MASK) as usize)
-            .filter(|s| token != 0 && s.token.load(Ordering::Acquire) == token);
+        let slot =
+            Some(slot_of(token)).filter(|s| token != 0 && s.token.load(Ordering::Acquire) == token);
         let outer = slot.map_or(0, |s| s.owner.swap(thread_id(), Ordering::Relaxed));
         CallingBack { slot, outer }
     }
@@ -422,7 +428,7 @@ impl Drop for FreeIfRequested {
 /// The live occupant of `token`'s slot, locked (its type not yet tested).
 #[inline(always)]
 fn lock_live<T>(token: u64) -> Result<Access<'static, T>, Refusal> {
-    let slot = slot((token & INDEX_MASK) as usize).ok_or(Refusal::Unknown)?;
+    let slot = slot_of(token);
     if token == 0 || slot.token.load(Ordering::Acquire) != token {
         return Err(Refusal::Unknown);
     }
@@ -460,7 +466,7 @@ pub enum Freed<T> {
 
 /// Unregisters the instance behind `token` (of type `T`), or defers that while it is busy.
 pub fn free<T: Any + Send>(token: u64) -> Result<Freed<T>, Refusal> {
-    let slot = slot((token & INDEX_MASK) as usize).ok_or(Refusal::Unknown)?;
+    let slot = slot_of(token);
     if token == 0 || slot.token.load(Ordering::Acquire) != token {
         return Err(Refusal::Unknown);
     }
@@ -528,9 +534,7 @@ fn release_slot(slot: &'static Slot, token: u64) {
 /// be busy: through the copy of its logger (cloned out first, so a logger that calls back into
 /// the FMU finds no lock of ours held). Unknown tokens have no host to tell.
 pub fn report(token: u64, say: impl FnOnce(&Logger)) {
-    let Some(slot) = slot((token & INDEX_MASK) as usize) else {
-        return;
-    };
+    let slot = slot_of(token);
     let logger = match &*slot.reporter.lock().unwrap_or_else(|e| e.into_inner()) {
         Some((t, log)) if *t == token => log.clone(),
         _ => return,
