@@ -108,10 +108,7 @@ pub fn with_instance<M: FmuModel>(
             }
         }
     };
-    match registry::with::<Instance<M>, _>(token(c), call) {
-        Ok(status) => status,
-        Err(why) => refuse(c, function, why),
-    }
+    registry::with::<Instance<M>, _>(token(c), call, |why| refuse(c, function, why))
 }
 
 /// The caller's array `ptr[0..n]`; NULL with `n > 0` is refused, and `n == 0` needs no pointer.

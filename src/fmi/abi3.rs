@@ -111,10 +111,7 @@ pub fn with_instance3<M: Fmu3>(
             }
         }
     };
-    match registry::with::<Instance3<M>, _>(token(c), call) {
-        Ok(status) => status,
-        Err(why) => refuse(c, function, why),
-    }
+    registry::with::<Instance3<M>, _>(token(c), call, |why| refuse(c, function, why))
 }
 
 /// Writes `value` to a single out-pointer of the caller, refused when NULL.

@@ -359,27 +359,34 @@ pub fn access<T: Any + Send>(token: u64) -> Result<Access<'static, T>, Refusal> 
 }
 
 /// Runs `f` on the instance behind `token`, locked for the call (as [`access`] locks it), or
-/// says why not. The per-call path of the ABI: inlined, the type tested once (against the id
+/// `refused` (with no lock held) with why not. The per-call path of the ABI: inlined, the type tested once (against the id
 /// stored at insert), and the release done by two small guards instead of an `Access` (whose
 /// drop LLVM keeps out of line), in `Access`'s order: lock released, then a requested free done.
 #[inline]
-pub fn with<T: Any + Send, R>(token: u64, f: impl FnOnce(&mut T) -> R) -> Result<R, Refusal> {
+pub fn with<T: Any + Send, R>(
+    token: u64,
+    f: impl FnOnce(&mut T) -> R,
+    refused: impl FnOnce(Refusal) -> R,
+) -> R {
     let slot = slot_of(token);
     if token == 0 || slot.token.load(Ordering::Acquire) != token {
-        return Err(Refusal::Unknown);
+        return refused(Refusal::Unknown);
     }
     // Locals drop in reverse order of declaration: `guard`, then `_free`.
     let _free: FreeIfRequested;
     let Some(mut guard) = slot.occupant.try_lock() else {
-        return Err(busy(slot));
+        return refused(busy(slot));
     };
     _free = FreeIfRequested { slot, token };
-    let instance = guard
+    let Some(instance) = guard
         .as_mut()
         .filter(|o| o.token == token)
         .and_then(|o| o.get_mut::<T>())
-        .ok_or(Refusal::Unknown)?;
-    Ok(f(instance))
+    else {
+        drop(guard);
+        return refused(Refusal::Unknown);
+    };
+    f(instance)
 }
 
 /// While alive: this thread is inside the logger callback of the instance behind a token (set
