@@ -36,16 +36,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 pub const TYPES_PLATFORM: &CStr = c"default";
 pub const VERSION: &CStr = c"2.0";
 
-/// The call's status; a failure is logged (out of line: the per-call path is `Ok`).
-#[inline]
-fn status(result: Result<Status, Failure>, log: &Logger) -> fmi2Status {
-    match result {
-        Ok(Status::Ok) => fmi2Status_fmi2OK,
-        Ok(Status::Warning) => fmi2Status_fmi2Warning,
-        Err(failure) => failed(failure, log),
-    }
-}
-
+/// A failed call's status, its message logged (out of line: the per-call path is `Ok`).
 #[cold]
 #[inline(never)]
 fn failed(failure: Failure, log: &Logger) -> fmi2Status {
@@ -95,9 +86,13 @@ pub fn with_instance<M: FmuModel>(
         inst.log.call(|| function.to_string());
         inst.log.take_warned();
         match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
-            // A call that raised a warning and succeeded returns fmi2Warning (its caveat is logged).
-            Ok(Ok(Status::Ok)) if inst.log.take_warned() => fmi2Status_fmi2Warning,
-            Ok(result) => status(result, &inst.log),
+            // A call that raised a warning and succeeded returns fmi2Warning (its caveat is
+            // logged); the flag is cleared whatever the outcome.
+            Ok(result) => match (result, inst.log.take_warned()) {
+                (Ok(Status::Ok), false) => fmi2Status_fmi2OK,
+                (Ok(_), _) => fmi2Status_fmi2Warning,
+                (Err(failure), _) => failed(failure, &inst.log),
+            },
             Err(payload) => {
                 inst.log.error(&format!(
                     "{function}: internal error ({}); the instance is now in the error state",
