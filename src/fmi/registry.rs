@@ -2,8 +2,9 @@
 //! reading memory behind a caller's pointer.
 //!
 //! A handle is an opaque token, not an address: `generation << 24 | slot index`. The slot holds
-//! the instance behind a lock that is only ever tried, together with the token it was created
-//! under and its type, so
+//! the instance and its type, and one atomic word: the token of the live occupant (0 when empty)
+//! with a busy bit, so that checking a handle and taking its instance for a call is one
+//! compare-exchange, and so
 //! - a stale handle (its instance freed, the slot perhaps reused) carries an older generation and
 //!   is refused, however many instances came since;
 //! - a handle of another FMU library loaded in the same process (even one with the same GUID)
@@ -11,26 +12,25 @@
 //!   instances have another type (the probability that a foreign token matches a live one is
 //!   below 2⁻³⁹ per call);
 //! - a call on an instance that is already inside a call, from another thread or re-entered from
-//!   the host's logger callback, finds the lock taken and is refused ([`Refusal::Busy`]) instead of
-//!   racing; the thread inside the logger callback is noted only while the callback runs
-//!   ([`CallingBack`]), the one way a call can come back on the same thread, so that the per-call
-//!   path reads no thread id;
+//!   the host's logger callback, finds the busy bit set and is refused ([`Refusal::Busy`])
+//!   instead of racing; the thread inside the logger callback is noted only while the callback
+//!   runs ([`CallingBack`]), the one way a call can come back on the same thread, so that the
+//!   per-call path reads no thread id;
 //! - fmi2FreeInstance on a busy instance is deferred: the call in progress frees it when it
 //!   returns, so the memory it is using stays valid and no instance is freed twice.
 //!
-//! Lookups take no lock but the instance's own. The slots are one static array (zero-initialized,
+//! Lookups take no lock but the instance's busy bit. The slots are one static array (zero-initialized,
 //! so only the pages of slots in use are ever touched) and the free list is threaded through
 //! them: the registry allocates nothing itself, so a host that unloads the library leaks nothing
 //! of ours. At most [`CAPACITY`] instances live at once; one more is refused by name.
 //!
-//! Its `unsafe` is that lock's (an atomic flag over an `UnsafeCell`: std's `Mutex` costs a call
-//! poison bookkeeping it never needs) and the downcast after the inline type test.
+//! Its `unsafe` is that word's lock (the occupant in an `UnsafeCell`: std's `Mutex` would cost
+//! each call a second atomic and poison bookkeeping it never needs, a panic being always caught
+//! inside the call) and the downcast after the inline type test.
 
 use std::any::{Any, TypeId};
 use std::cell::{Cell, UnsafeCell};
-use std::marker::PhantomData;
-use std::ops::{Deref, DerefMut};
-use std::sync::atomic::{fence, AtomicBool, AtomicU32, AtomicU64, Ordering};
+use std::sync::atomic::{fence, AtomicU32, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use super::logging::Logger;
@@ -39,6 +39,8 @@ const INDEX_BITS: u32 = 24;
 const INDEX_MASK: u64 = (1 << INDEX_BITS) - 1;
 /// Generations use bits 24..63, so a token is never negative as a signed 64-bit value.
 const GENERATION_MASK: u64 = (1 << 39) - 1;
+/// The top bit of a slot's `state`: a call holds the occupant. No token has it.
+const BUSY: u64 = 1 << 63;
 /// Live instances at once per library.
 pub const CAPACITY: usize = 1 << 16;
 // `slot_of` masks an index with `CAPACITY - 1`.
@@ -47,19 +49,17 @@ const _: () = assert!(CAPACITY.is_power_of_two() && CAPACITY <= 1 << INDEX_BITS)
 /// array then lives in .bss, not as 8 MiB of initialized data in the binary).
 const NO_SLOT: u32 = 0;
 
-/// What a slot holds while an instance lives in it: the token and the type-erased instance,
-/// with its type's id read once at insert, so that the per-call type test is a compare, not a
-/// call through the `Any` vtable.
+/// What a slot holds while an instance lives in it: the type-erased instance, with its type's
+/// id read once at insert, so that the per-call type test is a compare, not a call through the
+/// `Any` vtable.
 struct Occupant {
-    token: u64,
     type_id: TypeId,
     instance: Box<dyn Any + Send>,
 }
 
 impl Occupant {
-    fn new<T: Any + Send>(token: u64, instance: T) -> Self {
+    fn new<T: Any + Send>(instance: T) -> Self {
         Occupant {
-            token,
             type_id: TypeId::of::<T>(),
             instance: Box::new(instance),
         }
@@ -79,75 +79,11 @@ impl Occupant {
     }
 }
 
-/// A lock that is only ever tried: a busy instance is refused, never waited for, so it needs
-/// no wait queue, and no poison flag (a panic is always caught inside the locked region).
-struct TryLock<T> {
-    taken: AtomicBool,
-    value: UnsafeCell<T>,
-}
-
-// SAFETY: `value` is reached only through a `TryGuard`, and at most one guard exists at a time
-// (`taken` is set by the swap that makes it and cleared when it drops), so one thread at a time
-// uses the value: sharing the lock moves a `T` between threads, which `T: Send` allows.
-unsafe impl<T: Send> Sync for TryLock<T> {}
-
-impl<T> TryLock<T> {
-    const fn new(value: T) -> Self {
-        TryLock {
-            taken: AtomicBool::new(false),
-            value: UnsafeCell::new(value),
-        }
-    }
-
-    /// The value, unless a guard of it is alive. Acquire: sees what the last guard wrote.
-    #[inline(always)]
-    fn try_lock(&self) -> Option<TryGuard<'_, T>> {
-        if self.taken.swap(true, Ordering::Acquire) {
-            return None;
-        }
-        Some(TryGuard {
-            lock: self,
-            _value: PhantomData,
-        })
-    }
-}
-
-/// The value of a [`TryLock`], exclusively (like a `&mut T`, so `Send`/`Sync` as that is).
-struct TryGuard<'a, T> {
-    lock: &'a TryLock<T>,
-    _value: PhantomData<&'a mut T>,
-}
-
-impl<T> Deref for TryGuard<'_, T> {
-    type Target = T;
-    #[inline(always)]
-    fn deref(&self) -> &T {
-        // SAFETY: this guard is the only one (see `TryLock`'s `Sync`), so nothing else reads or
-        // writes the value while the borrow, bounded by the guard's, lasts.
-        unsafe { &*self.lock.value.get() }
-    }
-}
-
-impl<T> DerefMut for TryGuard<'_, T> {
-    #[inline(always)]
-    fn deref_mut(&mut self) -> &mut T {
-        // SAFETY: as in `deref`; `&mut self` makes this the one borrow through the guard.
-        unsafe { &mut *self.lock.value.get() }
-    }
-}
-
-impl<T> Drop for TryGuard<'_, T> {
-    /// Release: the next guard's Acquire sees what this one wrote.
-    #[inline(always)]
-    fn drop(&mut self) {
-        self.lock.taken.store(false, Ordering::Release);
-    }
-}
-
 struct Slot {
-    occupant: TryLock<Option<Occupant>>,
-    /// The token of the live occupant (0 when empty): answers "stale or busy?" without the lock.
-    token: AtomicU64,
+    /// The live occupant's token (0 when empty), with [`BUSY`] while a [`Held`] has it.
+    state: AtomicU64,
+    /// Reached only through a [`Held`], or by `insert` while the slot is empty.
+    occupant: UnsafeCell<Option<Occupant>>,
     /// The token whose free was requested while its instance was busy.
     free_requested: AtomicU64,
     /// The thread inside the occupant's logger callback ([`CallingBack`]), for the refusal's
@@ -161,17 +97,76 @@ struct Slot {
     reporter: Mutex<Option<(u64, Logger)>>,
 }
 
+// SAFETY: `occupant` is the one field that is not `Sync`. It is used by one thread at a time:
+// by the one `Held` of the slot (made by the compare-exchange that sets `BUSY`, which fails while
+// it is set, and which the `Held` clears when it drops), or by `insert` on a slot taken off the
+// free list, whose `state` is 0 (no compare-exchange takes it: tokens are never 0) and whose last
+// `Held` let go before the slot went on the list. Its contents are `Send`.
+unsafe impl Sync for Slot {}
+
 impl Slot {
     const fn new() -> Self {
         Slot {
-            occupant: TryLock::new(None),
-            token: AtomicU64::new(0),
+            state: AtomicU64::new(0),
+            occupant: UnsafeCell::new(None),
             free_requested: AtomicU64::new(0),
             owner: AtomicU64::new(0),
             uses: AtomicU64::new(0),
             next_free: AtomicU32::new(NO_SLOT),
             reporter: Mutex::new(None),
         }
+    }
+
+    /// Whether `token` is this slot's live occupant's (busy or not).
+    fn holds(&self, token: u64) -> bool {
+        token != 0 && self.state.load(Ordering::Acquire) & !BUSY == token
+    }
+}
+
+/// The occupant of a slot, taken for one call: the slot's `state` is `token | BUSY` while this
+/// lives. Acquire on taking, Release on letting go: each holder sees what the last one wrote.
+struct Held {
+    slot: &'static Slot,
+    token: u64,
+    /// What `state` becomes when this drops: the token, or 0 once the occupant is gone.
+    release_to: u64,
+}
+
+impl Held {
+    /// The occupant of `token`'s slot, or the slot's state that refused it.
+    #[inline(always)]
+    fn take(slot: &'static Slot, token: u64) -> Result<Held, u64> {
+        // A non-positive token is 0 or has `BUSY` set: never a live one (see `GENERATION_MASK`).
+        if (token as i64) <= 0 {
+            return Err(0);
+        }
+        slot.state
+            .compare_exchange(token, token | BUSY, Ordering::Acquire, Ordering::Relaxed)
+            .map(|_| Held {
+                slot,
+                token,
+                release_to: token,
+            })
+    }
+
+    #[inline(always)]
+    fn occupant(&mut self) -> &mut Option<Occupant> {
+        // SAFETY: this `Held` is the slot's only one (see `Slot`'s `Sync`), so nothing else uses
+        // the occupant while the borrow, bounded by `&mut self`, lasts.
+        unsafe { &mut *self.slot.occupant.get() }
+    }
+
+    /// The occupant, removed: the slot is empty (state 0) when this drops.
+    fn vacate(&mut self) -> Option<Occupant> {
+        self.release_to = 0;
+        self.occupant().take()
+    }
+}
+
+impl Drop for Held {
+    #[inline(always)]
+    fn drop(&mut self) {
+        self.slot.state.store(self.release_to, Ordering::Release);
     }
 }
 
@@ -221,17 +216,6 @@ pub(crate) fn unpredictable(address: usize) -> u64 {
 #[inline(always)]
 fn slot_of(token: u64) -> &'static Slot {
     &SLOTS[token as usize & (CAPACITY - 1)]
-}
-
-/// The occupant of a slot just taken off the free list: only the call that freed it (about to
-/// let go) or a stale handle's call (which lets go as soon as it sees the token) can hold it.
-fn lock_free_slot(slot: &Slot) -> TryGuard<'_, Option<Occupant>> {
-    loop {
-        if let Some(guard) = slot.occupant.try_lock() {
-            return guard;
-        }
-        std::thread::yield_now();
-    }
 }
 
 /// An id per thread, for "in use by another thread" against "re-entered on this thread".
@@ -308,60 +292,70 @@ pub fn insert_with<T: Any + Send>(
         generation = base.wrapping_add(slot.uses.fetch_add(1, Ordering::Relaxed)) & GENERATION_MASK;
     }
     let token = (generation << INDEX_BITS) | index as u64;
-    *lock_free_slot(slot) = Some(Occupant::new(token, make(token)));
+    let occupant = Some(Occupant::new(make(token)));
+    // SAFETY: the slot came off the free list (or was never used): its state is 0, so no `Held`
+    // of it exists or can be made until the store below, and the last one let go before the
+    // slot went on the list (see `Slot`'s `Sync`); the allocation mutex orders that before this.
+    unsafe { *slot.occupant.get() = occupant };
     *slot.reporter.lock().unwrap_or_else(|e| e.into_inner()) = Some((token, reporter));
-    slot.token.store(token, Ordering::Release);
+    slot.state.store(token, Ordering::Release);
     Ok(token)
 }
 
-/// A live, idle instance of type `T` locked for one call: the only way to reach an instance.
+/// A live, idle instance of type `T` taken for one call: the only way to reach an instance.
 pub struct Access<'a, T> {
-    slot: &'static Slot,
+    slot: &'a Slot,
     token: u64,
-    guard: Option<TryGuard<'a, Option<Occupant>>>,
+    held: Option<Held>,
     _type: std::marker::PhantomData<T>,
 }
 
 impl<T: Any + Send> Access<'_, T> {
     pub fn get(&mut self) -> &mut T {
-        let occupant = self
-            .guard
+        self.held
             .as_mut()
-            .and_then(|g| g.as_mut())
-            .expect("an Access always holds its occupant");
-        occupant
-            .get_mut::<T>()
-            .expect("an Access is created only for the occupant's type")
+            .and_then(|h| h.occupant().as_mut())
+            .and_then(|o| o.get_mut::<T>())
+            .expect("an Access is created only for a present occupant of its type")
     }
 }
 
 impl<T> Drop for Access<'_, T> {
     #[inline]
     fn drop(&mut self) {
-        drop(self.guard.take());
+        drop(self.held.take());
         // A free requested during the call is carried out now (see `free`). The fence pairs with
-        // the one in `free`: either this load sees the request, or `free`'s second try_lock sees
-        // the lock released (a store-buffering pattern, which only SeqCst fences rule out).
+        // the one in `free`: either this load sees the request, or `free`'s second try sees the
+        // busy bit cleared (a store-buffering pattern, which only SeqCst fences rule out).
         fence(Ordering::SeqCst);
         if self.slot.free_requested.load(Ordering::Relaxed) == self.token {
-            remove_if_idle(self.slot, self.token);
+            remove_if_idle(slot_of(self.token), self.token);
         }
     }
 }
 
-/// Locks the instance behind `token` for one call, or says why not.
+/// Takes the instance behind `token` for one call, or says why not.
 pub fn access<T: Any + Send>(token: u64) -> Result<Access<'static, T>, Refusal> {
-    let access = lock_live::<T>(token)?;
-    match access.guard.as_ref().and_then(|g| g.as_ref()) {
+    let slot = slot_of(token);
+    let held = Held::take(slot, token).map_err(|now| refusal(slot, token, now))?;
+    let mut access = Access {
+        slot,
+        token,
+        held: Some(held),
+        _type: std::marker::PhantomData,
+    };
+    // Another model's: refused, `access`'s drop doing a free requested meanwhile.
+    match access.held.as_mut().and_then(|h| h.occupant().as_ref()) {
         Some(o) if o.type_id == TypeId::of::<T>() => Ok(access),
         _ => Err(Refusal::Unknown),
     }
 }
 
-/// Runs `f` on the instance behind `token`, locked for the call (as [`access`] locks it), or
-/// `refused` (with no lock held) with why not. The per-call path of the ABI: inlined, the type tested once (against the id
-/// stored at insert), and the release done by two small guards instead of an `Access` (whose
-/// drop LLVM keeps out of line), in `Access`'s order: lock released, then a requested free done.
+/// Runs `f` on the instance behind `token`, taken for the call (as [`access`] takes it), or
+/// `refused` (with the instance not held) with why not. The per-call path of the ABI: inlined,
+/// the type tested once (against the id stored at insert), and the release done by two small
+/// guards instead of an `Access` (whose drop LLVM keeps out of line), in `Access`'s order: the
+/// busy bit cleared, then a requested free done.
 #[inline]
 pub fn with<T: Any + Send, R>(
     token: u64,
@@ -369,21 +363,15 @@ pub fn with<T: Any + Send, R>(
     refused: impl FnOnce(Refusal) -> R,
 ) -> R {
     let slot = slot_of(token);
-    if token == 0 || slot.token.load(Ordering::Acquire) != token {
-        return refused(Refusal::Unknown);
-    }
-    // Locals drop in reverse order of declaration: `guard`, then `_free`.
+    // Locals drop in reverse order of declaration: `held`, then `_free`.
     let _free: FreeIfRequested;
-    let Some(mut guard) = slot.occupant.try_lock() else {
-        return refused(busy(slot));
+    let mut held = match Held::take(slot, token) {
+        Ok(held) => held,
+        Err(now) => return refused(refusal(slot, token, now)),
     };
     _free = FreeIfRequested { slot, token };
-    let Some(instance) = guard
-        .as_mut()
-        .filter(|o| o.token == token)
-        .and_then(|o| o.get_mut::<T>())
-    else {
-        drop(guard);
+    let Some(instance) = held.occupant().as_mut().and_then(|o| o.get_mut::<T>()) else {
+        drop(held);
         return refused(Refusal::Unknown);
     };
     f(instance)
@@ -401,8 +389,7 @@ pub struct CallingBack {
 impl CallingBack {
     /// Marks `token`'s slot (0, or a token no longer live: nothing is marked).
     pub fn enter(token: u64) -> CallingBack {
-        let slot =
-            Some(slot_of(token)).filter(|s| token != 0 && s.token.load(Ordering::Acquire) == token);
+        let slot = Some(slot_of(token)).filter(|s| s.holds(token));
         let outer = slot.map_or(0, |s| s.owner.swap(thread_id(), Ordering::Relaxed));
         CallingBack { slot, outer }
     }
@@ -416,7 +403,8 @@ impl Drop for CallingBack {
     }
 }
 
-/// After the unlock: the free requested during the call, carried out (as `Access`'s drop does).
+/// After the busy bit is cleared: the free requested during the call, carried out (as
+/// `Access`'s drop does).
 struct FreeIfRequested {
     slot: &'static Slot,
     token: u64,
@@ -432,32 +420,14 @@ impl Drop for FreeIfRequested {
     }
 }
 
-/// The live occupant of `token`'s slot, locked (its type not yet tested).
-#[inline(always)]
-fn lock_live<T>(token: u64) -> Result<Access<'static, T>, Refusal> {
-    let slot = slot_of(token);
-    if token == 0 || slot.token.load(Ordering::Acquire) != token {
-        return Err(Refusal::Unknown);
-    }
-    let Some(guard) = slot.occupant.try_lock() else {
-        return Err(busy(slot));
-    };
-    if guard.as_ref().is_none_or(|o| o.token != token) {
-        return Err(Refusal::Unknown);
-    }
-    Ok(Access {
-        slot,
-        token,
-        guard: Some(guard),
-        _type: std::marker::PhantomData,
-    })
-}
-
-/// The refusal of a call on a busy instance: by this thread from inside the instance's logger
-/// callback (re-entered), or another.
+/// Why `token` was not taken, the slot's state being `now`: busy (by this thread from inside the
+/// instance's logger callback, re-entered, or another), or not a live token.
 #[cold]
 #[inline(never)]
-fn busy(slot: &Slot) -> Refusal {
+fn refusal(slot: &Slot, token: u64, now: u64) -> Refusal {
+    if token == 0 || now != token | BUSY {
+        return Refusal::Unknown;
+    }
     let same_thread = slot.owner.load(Ordering::Relaxed) == thread_id();
     Refusal::Busy { same_thread }
 }
@@ -474,33 +444,36 @@ pub enum Freed<T> {
 /// Unregisters the instance behind `token` (of type `T`), or defers that while it is busy.
 pub fn free<T: Any + Send>(token: u64) -> Result<Freed<T>, Refusal> {
     let slot = slot_of(token);
-    if token == 0 || slot.token.load(Ordering::Acquire) != token {
-        return Err(Refusal::Unknown);
-    }
-    if let Some(mut guard) = slot.occupant.try_lock() {
-        return take_occupant(slot, &mut guard, token);
+    match Held::take(slot, token) {
+        Ok(held) => return take_occupant(held),
+        Err(now) if token == 0 || now != token | BUSY => return Err(Refusal::Unknown),
+        Err(_) => {}
     }
     slot.free_requested.store(token, Ordering::Relaxed);
     fence(Ordering::SeqCst);
-    // The call may have ended between the failed lock and the request: then nobody else will
-    // see the request, so try once more.
-    match slot.occupant.try_lock() {
-        Some(mut guard) => take_occupant(slot, &mut guard, token),
-        None => Ok(Freed::Deferred),
+    // The call may have ended between the failed try and the request: then nobody else will
+    // see the request, so try once more. If that fails, the call is still on, or has ended and
+    // carried the request out.
+    match Held::take(slot, token) {
+        Ok(held) => take_occupant(held),
+        Err(_) => Ok(Freed::Deferred),
     }
 }
 
-fn take_occupant<T: Any + Send>(
-    slot: &'static Slot,
-    guard: &mut TryGuard<'_, Option<Occupant>>,
-    token: u64,
-) -> Result<Freed<T>, Refusal> {
-    match guard.as_ref() {
-        Some(o) if o.token == token && o.type_id == TypeId::of::<T>() => {}
-        // Freed meanwhile by the call that held it (a deferred free), or another model's.
-        _ => return Err(Refusal::Unknown),
+fn take_occupant<T: Any + Send>(mut held: Held) -> Result<Freed<T>, Refusal> {
+    match held.occupant() {
+        Some(o) if o.type_id == TypeId::of::<T>() => {}
+        // Another model's: refused, and a free requested meanwhile done (as after a call).
+        _ => {
+            let (slot, token) = (held.slot, held.token);
+            drop(held);
+            drop(FreeIfRequested { slot, token });
+            return Err(Refusal::Unknown);
+        }
     }
-    let occupant = guard.take().ok_or(Refusal::Unknown)?;
+    let occupant = held.vacate().ok_or(Refusal::Unknown)?;
+    let (slot, token) = (held.slot, held.token);
+    drop(held);
     release_slot(slot, token);
     occupant
         .instance
@@ -513,19 +486,17 @@ fn take_occupant<T: Any + Send>(
 #[cold]
 #[inline(never)]
 fn remove_if_idle(slot: &'static Slot, token: u64) {
-    let Some(mut guard) = slot.occupant.try_lock() else {
-        return; // another call got in first; its own exit will see the request
+    let Ok(mut held) = Held::take(slot, token) else {
+        return; // another call got in first (its own exit will see the request), or it is gone
     };
-    if guard.as_ref().is_some_and(|o| o.token == token) {
-        let occupant = guard.take();
-        release_slot(slot, token);
-        drop(guard);
-        drop(occupant);
-    }
+    let occupant = held.vacate();
+    drop(held);
+    release_slot(slot, token);
+    drop(occupant);
 }
 
+/// After the occupant left (state 0): the reporter and the request cleared, the slot listed free.
 fn release_slot(slot: &'static Slot, token: u64) {
-    slot.token.store(0, Ordering::Release);
     *slot.reporter.lock().unwrap_or_else(|e| e.into_inner()) = None;
     let _ = slot
         .free_requested
