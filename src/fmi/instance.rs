@@ -652,9 +652,12 @@ impl<M: FmuModel> Instance<M> {
         let (vrs, values) = (&vrs[..n], &values[..n]);
         let feeds = if self.set_memo.admits(self.state, vrs, values) {
             self.values_changed();
-            let slots = &self.set_memo.slots;
-            for ((&vr, &value), &slot) in vrs.iter().zip(values).zip(slots) {
-                write_real(&mut self.model, slot, vr, value);
+            // The memo holds only slots inside the `Io` block (`set_reals_checked`).
+            let io = self.model.io_mut();
+            for (&value, &slot) in values.iter().zip(&self.set_memo.slots) {
+                if let Some(v) = io.get_mut(usize::from(slot)) {
+                    *v = value;
+                }
             }
             self.set_memo.feeds
         } else {
@@ -685,7 +688,7 @@ impl<M: FmuModel> Instance<M> {
         let mut memorable = n <= KEPT;
         for (i, (&vr, &value)) in head_vrs.iter().zip(head_values).enumerate() {
             let var = self.check_real_value(F, vr, value)?;
-            memorable &= var.io_slot != Variable::NO_SLOT && !var.checked;
+            memorable &= usize::from(var.io_slot) < self.model.io().len() && !var.checked;
             memo.feeds |= var.feeds_output;
             memo.vrs[i] = vr;
             memo.slots[i] = var.io_slot;
