@@ -124,9 +124,16 @@ impl GetMemo {
         if vrs.len() != self.len || self.len == 0 || vrs.len() > KEPT {
             return false;
         }
-        let mut same = true;
-        for (a, b) in vrs.iter().zip(&self.vrs) {
-            same &= a == b;
+        let n = vrs.len();
+        if n < 4 {
+            return vrs.iter().zip(&self.vrs).all(|(a, b)| a == b);
+        }
+        // Four at a time, the last four overlapping the others when `n` is not a multiple of
+        // four: no scalar remainder loop.
+        let four = |i: usize| vrs[i..i + 4] == self.vrs[i..i + 4];
+        let mut same = four(n - 4);
+        for i in (0..n - 4).step_by(4) {
+            same &= four(i);
         }
         same
     }
