@@ -36,16 +36,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 pub const TYPES_PLATFORM: &CStr = c"default";
 pub const VERSION: &CStr = c"2.0";
 
-/// The call's status; a failure is logged (out of line: the per-call path is `Ok`).
-#[inline]
-fn status(result: Result<Status, Failure>, log: &Logger) -> fmi2Status {
-    match result {
-        Ok(Status::Ok) => fmi2Status_fmi2OK,
-        Ok(Status::Warning) => fmi2Status_fmi2Warning,
-        Err(failure) => failed(failure, log),
-    }
-}
-
+/// A failed call's status, its message logged (out of line: the per-call path is `Ok`).
 #[cold]
 #[inline(never)]
 fn failed(failure: Failure, log: &Logger) -> fmi2Status {
@@ -95,9 +86,13 @@ pub fn with_instance<M: FmuModel>(
         inst.log.call(|| function.to_string());
         inst.log.take_warned();
         match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
-            // A call that raised a warning and succeeded returns fmi2Warning (its caveat is logged).
-            Ok(Ok(Status::Ok)) if inst.log.take_warned() => fmi2Status_fmi2Warning,
-            Ok(result) => status(result, &inst.log),
+            // A call that raised a warning and succeeded returns fmi2Warning (its caveat is
+            // logged); the flag is cleared whatever the outcome.
+            Ok(result) => match (result, inst.log.take_warned()) {
+                (Ok(Status::Ok), false) => fmi2Status_fmi2OK,
+                (Ok(_), _) => fmi2Status_fmi2Warning,
+                (Err(failure), _) => failed(failure, &inst.log),
+            },
             Err(payload) => {
                 inst.log.error(&format!(
                     "{function}: internal error ({}); the instance is now in the error state",
@@ -108,10 +103,7 @@ pub fn with_instance<M: FmuModel>(
             }
         }
     };
-    match registry::with::<Instance<M>, _>(token(c), call) {
-        Ok(status) => status,
-        Err(why) => refuse(c, function, why),
-    }
+    registry::with::<Instance<M>, _>(token(c), call, |why| refuse(c, function, why))
 }
 
 /// The caller's array `ptr[0..n]`; NULL with `n > 0` is refused, and `n == 0` needs no pointer.
@@ -124,11 +116,19 @@ pub(super) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result
         return Ok(&[]);
     }
     if ptr.is_null() {
-        return Err(format!("{what} is NULL but its count is {n}").into());
+        return Err(null_array(what, n));
     }
     // SAFETY: `ptr` is non-NULL and `n > 0` (both checked above); the caller guarantees `n`
     // initialized, aligned `T` behind it, unwritten for `'a` (this function's contract).
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
+}
+
+/// The refusal of a NULL array with a count (out of line: the names it needs are then loaded
+/// only when it happens).
+#[cold]
+#[inline(never)]
+fn null_array(what: &str, n: usize) -> Failure {
+    format!("{what} is NULL but its count is {n}").into()
 }
 
 /// The caller's output array `ptr[0..n]`, as `MaybeUninit<T>`: the standard does not ask the
@@ -147,7 +147,7 @@ pub(super) unsafe fn slice_mut<'a, T>(
         return Ok(&mut []);
     }
     if ptr.is_null() {
-        return Err(format!("{what} is NULL but its count is {n}").into());
+        return Err(null_array(what, n));
     }
     // SAFETY: `ptr` is non-NULL and `n > 0` (both checked above); the caller guarantees room for
     // `n` aligned `T` behind it, used by nothing else for `'a` (this function's contract).

@@ -124,9 +124,16 @@ impl GetMemo {
         if vrs.len() != self.len || self.len == 0 || vrs.len() > KEPT {
             return false;
         }
-        let mut same = true;
-        for (a, b) in vrs.iter().zip(&self.vrs) {
-            same &= a == b;
+        let n = vrs.len();
+        if n < 4 {
+            return vrs.iter().zip(&self.vrs).all(|(a, b)| a == b);
+        }
+        // Four at a time, the last four overlapping the others when `n` is not a multiple of
+        // four: no scalar remainder loop.
+        let four = |i: usize| vrs[i..i + 4] == self.vrs[i..i + 4];
+        let mut same = four(n - 4);
+        for i in (0..n - 4).step_by(4) {
+            same &= four(i);
         }
         same
     }
@@ -652,9 +659,12 @@ impl<M: FmuModel> Instance<M> {
         let (vrs, values) = (&vrs[..n], &values[..n]);
         let feeds = if self.set_memo.admits(self.state, vrs, values) {
             self.values_changed();
-            let slots = &self.set_memo.slots;
-            for ((&vr, &value), &slot) in vrs.iter().zip(values).zip(slots) {
-                write_real(&mut self.model, slot, vr, value);
+            // The memo holds only slots inside the `Io` block (`set_reals_checked`).
+            let io = self.model.io_mut();
+            for (&value, &slot) in values.iter().zip(&self.set_memo.slots) {
+                if let Some(v) = io.get_mut(usize::from(slot)) {
+                    *v = value;
+                }
             }
             self.set_memo.feeds
         } else {
@@ -685,7 +695,7 @@ impl<M: FmuModel> Instance<M> {
         let mut memorable = n <= KEPT;
         for (i, (&vr, &value)) in head_vrs.iter().zip(head_values).enumerate() {
             let var = self.check_real_value(F, vr, value)?;
-            memorable &= var.io_slot != Variable::NO_SLOT && !var.checked;
+            memorable &= usize::from(var.io_slot) < self.model.io().len() && !var.checked;
             memo.feeds |= var.feeds_output;
             memo.vrs[i] = vr;
             memo.slots[i] = var.io_slot;
