@@ -174,7 +174,8 @@ pub fn pismc_sample(
     let sigma = design.c_times(&z) - *xi;
     let [g1, g2, g3] = tuning.gamma;
     let rho = g1 * z.norm() + g2 * x_d.norm() + g3 * omega.norm();
-    let s = Vector3::from_fn(|i, _| match tuning.switching {
+    // Written out per joint (nalgebra's `from_fn` and `map` stayed calls in the FMU's step).
+    let switching = |i: usize| match tuning.switching {
         Switching::Sign => {
             if sigma[i] >= 0.0 {
                 1.0
@@ -186,7 +187,8 @@ pub fn pismc_sample(
             let position_error = z[idx(i, 0)].abs();
             sigma[i] / (sigma[i].abs() + tuning.delta0[i] + tuning.delta1[i] * position_error)
         }
-    });
+    };
+    let s = Vector3::new(switching(0), switching(1), switching(2));
     let u_sw = -design.times3(&design.cb_inv, &s) * rho;
     let scale = match tuning.limit {
         Limit::DirectionPreserving => switching_scale(&omega, &u_sw, tuning.u_max),
@@ -202,7 +204,11 @@ pub fn pismc_sample(
 pub fn switching_scale(omega: &Vector3<f64>, u_sw: &Vector3<f64>, u_max: f64) -> f64 {
     // The common case, every joint inside with and without the whole switching term: s = 1
     // without the divisions (they end the sample's dependent chain).
-    if (0..3).all(|i| omega[i].abs() <= u_max && (omega[i] + u_sw[i]).abs() <= u_max) {
+    // No short circuit and no iterator (a range's `all` or `fold` stayed a call): six compares,
+    // then one test.
+    let within = |i: usize| (omega[i].abs() <= u_max) & ((omega[i] + u_sw[i]).abs() <= u_max);
+    let inside = within(0) & within(1) & within(2);
+    if inside {
         return 1.0;
     }
     let mut s: f64 = 1.0;
