@@ -128,6 +128,18 @@ fn a_grid_beyond_the_work_bound_is_declined_before_any_work() {
     assert_eq!(substep_budget(1e-4), 10_000);
     assert_eq!(substep_budget(1e-7), 1_000);
     assert_eq!(substep_budget(1e3), 1_000_000);
+    // ceil(h · 1e8) between the bounds, at and just off integers.
+    for h in [
+        1.5e-5f64,
+        2.5e-5 + 1e-13,
+        1e-4 - 1e-13,
+        9.999_999e-3,
+        1e-2 - 1e-12,
+    ] {
+        let n = h * 1e8;
+        let ceil = (n.ceil() as usize).clamp(1_000, 1_000_000);
+        assert_eq!(substep_budget(h), ceil, "h = {h:e}");
+    }
 }
 
 #[test]

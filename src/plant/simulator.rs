@@ -29,14 +29,18 @@ pub const MAX_SUBSTEP_BUDGET: usize = 1_000_000;
 /// Sub-steps are then on average no shorter than 1e-8 s (for h ≥ 1e-5 s), and one call blocks
 /// for a bounded time.
 pub fn substep_budget(h: f64) -> usize {
-    let n = (h * SUBSTEPS_PER_SECOND).ceil();
+    // ceil(n) by truncation and a compare, not libm's `ceil` (a call on the x86-64 baseline,
+    // which LLVM hoists into every step): the same integer for every n.
+    let n = h * SUBSTEPS_PER_SECOND;
     if n.is_nan() || n <= MIN_SUBSTEP_BUDGET as f64 {
         MIN_SUBSTEP_BUDGET
     } else if n >= MAX_SUBSTEP_BUDGET as f64 {
         MAX_SUBSTEP_BUDGET
     } else {
-        // Within (1e3, 1e6): exact through u32, whose conversion is cheaper than usize's.
-        n as u32 as usize
+        // Within (1e3, 1e6): exact through u32, whose conversion is cheaper than usize's; its
+        // ceiling is at most 1e6.
+        let floor = n as u32;
+        (floor + u32::from(f64::from(floor) != n)) as usize
     }
 }
 
