@@ -81,7 +81,8 @@ fn prepare(params: &PlantParams, max_step: f64, tolerance: Option<f64>) -> Prepa
 
 impl HydraulicManipulator {
     /// The held outputs of the current state, with its θ̈m and link torque T (under
-    /// `self.plant.load`).
+    /// `self.plant.load`). Inlined: after every step the new state is still in registers.
+    #[inline(always)]
     fn publish(&mut self, alpha_m: Vector3<f64>, tau: Vector3<f64>) {
         let x = &self.plant.state;
         let ng = self.plant.params.actuator.ng;
