@@ -777,8 +777,10 @@ impl<M: FmuModel> Instance<M> {
         )
     }
 
-    pub fn do_step(&mut self, current_point: f64, h: f64) -> Result<Status, Failure> {
-        self.require(Call::DoStep, "fmi2DoStep")?;
+    /// A communication point other than the instance's time, accepted within the tolerance
+    /// (rounding of the master's own time sum) or refused.
+    #[cold]
+    fn near_communication_point(&self, current_point: f64) -> Result<(), Failure> {
         // The larger of the two tolerances by a compare (both are finite: `f64::max`'s NaN
         // handling is not needed).
         let (of_time, of_step) = (
@@ -792,6 +794,15 @@ impl<M: FmuModel> Instance<M> {
                 self.time
             )
             .into());
+        }
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, current_point: f64, h: f64) -> Result<Status, Failure> {
+        self.require(Call::DoStep, "fmi2DoStep")?;
+        // The usual master passes back the time this instance reached, bit for bit.
+        if !(current_point == self.time && current_point.is_finite()) {
+            self.near_communication_point(current_point)?;
         }
         // Positive and finite in two compares (NaN fails the first).
         if !(h > 0.0 && h <= f64::MAX) {
