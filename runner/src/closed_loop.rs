@@ -242,9 +242,18 @@ fn touched_rows<const N: usize>(n: usize) -> Vec<[f64; N]> {
 }
 
 impl Trace {
-    /// round(t_end / h) rows of zeros, their pages touched now ([`touched_rows`]).
+    /// Bytes of one step's rows (the plant's and the controller's).
+    pub const ROW_BYTES: usize =
+        std::mem::size_of::<[f64; 15]>() + std::mem::size_of::<[f64; 12]>();
+
+    /// The steps, and rows, of a run of `t_end` in steps of `h`: round(t_end / h).
+    pub fn steps(h: f64, t_end: f64) -> f64 {
+        (t_end / h).round()
+    }
+
+    /// [`Trace::steps`] rows of zeros, their pages touched now ([`touched_rows`]).
     pub fn new(h: f64, t_end: f64, u_max: f64) -> Trace {
-        let n = (t_end / h).round() as usize;
+        let n = Self::steps(h, t_end) as usize;
         Trace {
             h,
             t_end,
@@ -258,7 +267,7 @@ impl Trace {
     /// lacks are filled (with zeros). The rows it keeps hold the last run's values until
     /// overwritten, and a successful run overwrites every row (a failed run's trace is not read).
     pub fn reused(mut self, h: f64, t_end: f64, u_max: f64) -> Trace {
-        let n = (t_end / h).round() as usize;
+        let n = Self::steps(h, t_end) as usize;
         self.plant.resize(n, [0.0; 15]);
         self.ctrl.resize(n, [0.0; 12]);
         Trace {

@@ -8,7 +8,7 @@ use crate::closed_loop::{Cosim, Master, Trace};
 use crate::fmu::{Fmu, Instance};
 use crate::initialized::{new_controller, InitializedControllers};
 
-/// The most steps one run takes (its trace: 216 bytes a step).
+/// The most steps one run takes (its trace: [`Trace::ROW_BYTES`] a step).
 pub const MAX_STEPS: usize = 50_000_000;
 
 pub const LAWS: [(&str, i32); 3] = [("pismc_continuous", 1), ("pismc_sign", 2), ("ijc", 3)];
@@ -73,13 +73,14 @@ pub fn run(
             sc.h, sc.t_end
         ));
     }
-    // The trace keeps every step's row (27 Reals): refuse a run whose rows cannot be held,
-    // rather than die allocating them (a tiny h overflows the capacity).
-    let steps = (sc.t_end / sc.h).round();
+    // The trace keeps every step's rows: refuse a run whose rows cannot be held, rather than
+    // die allocating them (a tiny h overflows the capacity).
+    let steps = Trace::steps(sc.h, sc.t_end);
     if steps > MAX_STEPS as f64 {
         return Err(format!(
-            "t_end / h = {steps:e} steps: the runner keeps a row of 27 Reals per step and takes at most {MAX_STEPS} steps ({:.1} GB); take a longer h or a shorter t_end",
-            (MAX_STEPS * 27 * 8) as f64 / 1e9
+            "t_end / h = {steps:e} steps: the runner keeps {} bytes of rows per step and takes at most {MAX_STEPS} steps ({:.1} GB); take a longer h or a shorter t_end",
+            Trace::ROW_BYTES,
+            (MAX_STEPS * Trace::ROW_BYTES) as f64 / 1e9
         ));
     }
     let started = Instant::now();

@@ -1,6 +1,7 @@
 //! Proportional-Integral Sliding Mode Control, MODEL.md §7.2 (paper eqs. 15–25).
 
 use super::nominal::{characteristic, idx, JerkModel, State9};
+use crate::plant::linalg::times_waist_decoupled;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -112,11 +113,7 @@ impl PismcDesign {
         if !self.waist_decoupled {
             return m * v;
         }
-        Vector3::new(
-            m[(0, 0)] * v[0],
-            m[(1, 1)] * v[1] + m[(1, 2)] * v[2],
-            m[(2, 1)] * v[1] + m[(2, 2)] * v[2],
-        )
+        times_waist_decoupled(m, v)
     }
 
     /// The integral term's rate times the error: (C Ā + C B̄ K) Z.

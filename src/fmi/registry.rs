@@ -303,49 +303,35 @@ pub fn insert_with<T: Any + Send>(
 }
 
 /// A live, idle instance of type `T` taken for one call: the only way to reach an instance.
-pub struct Access<'a, T> {
-    slot: &'a Slot,
-    token: u64,
-    held: Option<Held>,
+/// Its fields drop in declaration order: the busy bit cleared, then a free requested during the
+/// call carried out.
+pub struct Access<T> {
+    held: Held,
+    _free: FreeIfRequested,
     _type: std::marker::PhantomData<T>,
 }
 
-impl<T: Any + Send> Access<'_, T> {
+impl<T: Any + Send> Access<T> {
     pub fn get(&mut self) -> &mut T {
         self.held
+            .occupant()
             .as_mut()
-            .and_then(|h| h.occupant().as_mut())
             .and_then(|o| o.get_mut::<T>())
             .expect("an Access is created only for a present occupant of its type")
     }
 }
 
-impl<T> Drop for Access<'_, T> {
-    #[inline]
-    fn drop(&mut self) {
-        drop(self.held.take());
-        // A free requested during the call is carried out now (see `free`). The fence pairs with
-        // the one in `free`: either this load sees the request, or `free`'s second try sees the
-        // busy bit cleared (a store-buffering pattern, which only SeqCst fences rule out).
-        fence(Ordering::SeqCst);
-        if self.slot.free_requested.load(Ordering::Relaxed) == self.token {
-            remove_if_idle(slot_of(self.token), self.token);
-        }
-    }
-}
-
 /// Takes the instance behind `token` for one call, or says why not.
-pub fn access<T: Any + Send>(token: u64) -> Result<Access<'static, T>, Refusal> {
+pub fn access<T: Any + Send>(token: u64) -> Result<Access<T>, Refusal> {
     let slot = slot_of(token);
     let held = Held::take(slot, token).map_err(|now| refusal(slot, token, now))?;
     let mut access = Access {
-        slot,
-        token,
-        held: Some(held),
+        held,
+        _free: FreeIfRequested { slot, token },
         _type: std::marker::PhantomData,
     };
     // Another model's: refused, `access`'s drop doing a free requested meanwhile.
-    match access.held.as_mut().and_then(|h| h.occupant().as_ref()) {
+    match access.held.occupant() {
         Some(o) if o.type_id == TypeId::of::<T>() => Ok(access),
         _ => Err(Refusal::Unknown),
     }
@@ -353,9 +339,8 @@ pub fn access<T: Any + Send>(token: u64) -> Result<Access<'static, T>, Refusal> 
 
 /// Runs `f` on the instance behind `token`, taken for the call (as [`access`] takes it), or
 /// `refused` (with the instance not held) with why not. The per-call path of the ABI: inlined,
-/// the type tested once (against the id stored at insert), and the release done by two small
-/// guards instead of an `Access` (whose drop LLVM keeps out of line), in `Access`'s order: the
-/// busy bit cleared, then a requested free done.
+/// the type tested once (against the id stored at insert), and the release done by `Access`'s
+/// two guards as locals, in its order: the busy bit cleared, then a requested free done.
 #[inline]
 pub fn with<T: Any + Send, R>(
     token: u64,
@@ -403,8 +388,7 @@ impl Drop for CallingBack {
     }
 }
 
-/// After the busy bit is cleared: the free requested during the call, carried out (as
-/// `Access`'s drop does).
+/// After the busy bit is cleared: the free requested during the call, carried out.
 struct FreeIfRequested {
     slot: &'static Slot,
     token: u64,
@@ -413,6 +397,9 @@ struct FreeIfRequested {
 impl Drop for FreeIfRequested {
     #[inline]
     fn drop(&mut self) {
+        // The fence pairs with the one in `free`: either this load sees the request, or `free`'s
+        // second try sees the busy bit cleared (a store-buffering pattern, which only SeqCst
+        // fences rule out).
         fence(Ordering::SeqCst);
         if self.slot.free_requested.load(Ordering::Relaxed) == self.token {
             remove_if_idle(self.slot, self.token);
@@ -425,11 +412,16 @@ impl Drop for FreeIfRequested {
 #[cold]
 #[inline(never)]
 fn refusal(slot: &Slot, token: u64, now: u64) -> Refusal {
-    if token == 0 || now != token | BUSY {
+    if !busy_with(token, now) {
         return Refusal::Unknown;
     }
     let same_thread = slot.owner.load(Ordering::Relaxed) == thread_id();
     Refusal::Busy { same_thread }
+}
+
+/// Whether a slot whose state is `now` holds `token`'s live occupant inside a call.
+fn busy_with(token: u64, now: u64) -> bool {
+    token != 0 && now == token | BUSY
 }
 
 /// What [`free`] did.
@@ -446,7 +438,7 @@ pub fn free<T: Any + Send>(token: u64) -> Result<Freed<T>, Refusal> {
     let slot = slot_of(token);
     match Held::take(slot, token) {
         Ok(held) => return take_occupant(held),
-        Err(now) if token == 0 || now != token | BUSY => return Err(Refusal::Unknown),
+        Err(now) if !busy_with(token, now) => return Err(Refusal::Unknown),
         Err(_) => {}
     }
     slot.free_requested.store(token, Ordering::Relaxed);
