@@ -9,6 +9,7 @@
 //! - [`stiffness`]: a bound on the plant's fastest rate against RK4's stability limit.
 //! - [`linalg`]: the small dense solves, on the stack.
 //! - [`load`]: the wrist centre's position, velocity and Jacobian; external torques and tip force.
+//! - `trig` (private): sin and cos of θ2 and θ3 in one pass, bit for bit libm's.
 //! - `simulator` (private; [`Plant`] re-exported): the state, the held input and one step.
 
 pub mod actuator;
@@ -23,6 +24,7 @@ pub mod state;
 pub mod stiffness;
 
 mod simulator;
+mod trig;
 
 pub use actuator::{flow_gain, pressure_saturated, spool_displacement, third_order, ThirdOrder};
 pub use arm::{
