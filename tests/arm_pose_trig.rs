@@ -85,3 +85,37 @@ fn a_pose_knows_which_angles_it_is_of() {
     assert!(!p.is_of(&angles(0.25, 0.5 + f64::EPSILON)));
     assert!(!PoseTrig::of(&angles(f64::NAN, 0.0)).is_of(&angles(f64::NAN, 0.0)));
 }
+
+#[test]
+fn each_angle_takes_its_own_path() {
+    // One angle beyond the limit (or NaN), the other within it: the first gets libm's value bit
+    // for bit, the second the same angle addition as when both are within.
+    let (a2, a3, small) = (0.4, -1.1, 3e-4);
+    let start = PoseTrig::of(&angles(a2, a3));
+    let both_within = start.near(&angles(a2 + small, a3 + small)).sin_cos();
+    for far in [0.1, -2.0, f64::NAN] {
+        // [sin θ2, cos θ2] are entries 0 and 1 of sin_cos, [sin θ3, cos θ3] entries 2 and 3.
+        for (b, far_entries, near_entries) in [
+            (angles(a2 + far, a3 + small), [0, 1], [2, 3]),
+            (angles(a2 + small, a3 + far), [2, 3], [0, 1]),
+        ] {
+            let near = start.near(&b);
+            assert!(near.is_of(&b) || far.is_nan());
+            let (near, direct) = (near.sin_cos(), PoseTrig::of(&b).sin_cos());
+            for i in far_entries {
+                assert_eq!(
+                    near[i].to_bits(),
+                    direct[i].to_bits(),
+                    "far {far}, entry {i}"
+                );
+            }
+            for i in near_entries {
+                assert_eq!(
+                    near[i].to_bits(),
+                    both_within[i].to_bits(),
+                    "far {far}, entry {i}"
+                );
+            }
+        }
+    }
+}
