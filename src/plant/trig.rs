@@ -1,11 +1,11 @@
 //! sin and cos of two angles at once, bit for bit what [`libm::sincos`] gives for each.
 //!
 //! The pose's trigonometry is the sines and cosines of θ2 and θ3 ([`super::PoseTrig`]). For
-//! |x| ≤ π/4 libm's sincos is its two kernel polynomials (FreeBSD's `__kernel_sin` and
-//! `__kernel_cos`) with no argument reduction; evaluated here for both angles in step, with the
-//! same operations in the same order, LLVM packs each pair into one SSE2 instruction. IEEE
-//! arithmetic being exact per operation, the results are libm's own. Any other angle (or a pair
-//! with one) goes to libm.
+//! |x| ≲ 3π/4 libm's sincos is at most one step of its argument reduction (x ∓ π/2 as a head and
+//! a tail) and its two kernel polynomials (FreeBSD's `__kernel_sin` and `__kernel_cos`), then a
+//! swap of the two for the quadrant. Here both angles go through that in step, in two lanes, with
+//! the same operations in the same order; IEEE arithmetic being exact per operation, each lane's
+//! results are libm's own. Any other angle (or a pair with one) goes to libm.
 
 // Two f64 lanes, one per angle: an SSE2 register on x86-64 (LLVM's SLP vectorizer does not
 // pack these chains by itself), each operation the IEEE one on each lane.
@@ -25,35 +25,114 @@ const C4: f64 = f64::from_bits(0xbe92_7e4f_809c_52ad); // -2.7557314351390663303
 const C5: f64 = f64::from_bits(0x3e21_ee9e_bdb4_b1c4); // 2.08757232129817482790e-9
 const C6: f64 = f64::from_bits(0xbda8_fae9_be88_38d4); // -1.13596475577881948265e-11
 
-/// Whether libm's sincos takes `x` straight to its kernels: 2⁻²⁷·√2 ≤ |x| ≲ π/4, by the high
-/// word of `x` as libm tests it (smaller angles return (x, 1); larger ones are reduced first).
-#[inline(always)]
-fn in_kernel_range(x: f64) -> bool {
-    let high = (x.to_bits() >> 32) as u32 & 0x7fff_ffff;
-    (0x3e46_a09e..=0x3fe9_21fb).contains(&high)
+// rem_pio2's first band: π/2 as a head of 33 bits and its tail (libm's PIO2_1 and PIO2_1T).
+const PIO2_1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000); // 1.57079632673412561417
+const PIO2_1T: f64 = f64::from_bits(0x3dd0_b461_1a62_6331); // 6.07710050650619224932e-11
+
+/// How libm's sincos treats an angle, by the high word of `x` as libm tests it.
+#[derive(Clone, Copy, PartialEq)]
+enum Band {
+    /// 2⁻²⁷·√2 ≤ |x| ≲ π/4: straight to the kernels (n = 0, y = 0).
+    Kernel = 0,
+    /// π/4 ≲ x ≲ 3π/4: x − π/2 to the kernels, n = 1.
+    Above = 1,
+    /// −3π/4 ≲ x ≲ −π/4: x + π/2 to the kernels, n = −1.
+    Below = 2,
+    /// Anything else: tiny, near ±π/2 (libm's cancellation case), beyond 3π/4, ±∞, NaN.
+    Other = 3,
 }
+
+/// The high word of |x|, as libm's sincos and rem_pio2 test it.
+#[inline(always)]
+fn high_word(x: f64) -> u32 {
+    (x.to_bits() >> 32) as u32 & 0x7fff_ffff
+}
+
+/// Whether `x` is in [`Band::Kernel`].
+#[inline(always)]
+fn in_kernel_band(x: f64) -> bool {
+    (0x3e46_a09e..=0x3fe9_21fb).contains(&high_word(x))
+}
+
+#[inline(always)]
+fn band(x: f64) -> Band {
+    let high = high_word(x);
+    if in_kernel_band(x) {
+        Band::Kernel
+    } else if (0x3fe9_21fc..=0x4002_d97c).contains(&high) && high != 0x3ff9_21fb {
+        if x.is_sign_negative() {
+            Band::Below
+        } else {
+            Band::Above
+        }
+    } else {
+        Band::Other
+    }
+}
+
+/// Per band: the reduction's head and tail subtracted (x − 0 is x, exactly), whether the kernels
+/// take a reduced argument (all bits set, as a lane mask), and the quadrant's sign flips of the
+/// swapped sine and cosine (−0.0: the sign bit): n = 1 gives (cos, −sin), n = −1 (−cos, sin).
+const HEAD: [f64; 3] = [0.0, PIO2_1, -PIO2_1];
+const TAIL: [f64; 3] = [0.0, PIO2_1T, -PIO2_1T];
+const REDUCED: [u64; 3] = [0, u64::MAX, u64::MAX];
+const SIN_FLIP: [f64; 3] = [0.0, 0.0, -0.0];
+const COS_FLIP: [f64; 3] = [0.0, -0.0, 0.0];
 
 /// [(sin a, cos a), (sin b, cos b)], each equal to `libm::sincos` of it.
 #[inline]
 pub fn sincos_pair(a: f64, b: f64) -> [(f64, f64); 2] {
-    if !(in_kernel_range(a) & in_kernel_range(b)) {
+    if in_kernel_band(a) & in_kernel_band(b) {
+        // The usual pose (θ2 and θ3 within π/4): no reduction, no quadrant, no tail.
+        let zero = Lanes::splat(0.0);
+        let (sin, cos) = kernels(Lanes::from_array([a, b]), zero, zero);
+        let ([s_a, s_b], [c_a, c_b]) = (sin.to_array(), cos.to_array());
+        return [(s_a, c_a), (s_b, c_b)];
+    }
+    reduced_pair(a, b)
+}
+
+/// [`sincos_pair`] with one angle or both beyond π/4: within 3π/4 (apart from ±π/2's
+/// cancellation case) rem_pio2's first step, the kernels and the quadrant in two lanes; libm
+/// for anything else. Out of line: rarer, and longer.
+#[inline(never)]
+fn reduced_pair(a: f64, b: f64) -> [(f64, f64); 2] {
+    let (band_a, band_b) = (band(a), band(b));
+    if band_a == Band::Other || band_b == Band::Other {
         return [libm::sincos(a), libm::sincos(b)];
     }
+    let (i, j) = (band_a as usize, band_b as usize);
+    let pair = |table: &[f64; 3]| Lanes::from_array([table[i], table[j]]);
+    let reduced = Lanes::from_bits(wide::u64x2::from([REDUCED[i], REDUCED[j]]));
+    // rem_pio2's (y0, y1) for |x| ≲ 3π/4: y0 + y1 = x − nπ/2 to 85 bits; (x, 0) when n = 0.
     let x = Lanes::from_array([a, b]);
+    let head = x - pair(&HEAD);
+    let y0 = head - pair(&TAIL);
+    let y1 = (head - y0) - pair(&TAIL);
+    let (sin, cos) = kernels(y0, y1, reduced);
+    // sincos's quadrant: n = 0 keeps (sin, cos); n = ±1 swaps them, one of the two negated.
+    let sin_out = reduced.select(cos, sin) ^ pair(&SIN_FLIP);
+    let cos_out = reduced.select(sin, cos) ^ pair(&COS_FLIP);
+    let ([s_a, s_b], [c_a, c_b]) = (sin_out.to_array(), cos_out.to_array());
+    [(s_a, c_a), (s_b, c_b)]
+}
+
+/// libm's __kernel_sin(x, y, iy) and __kernel_cos(x, y) in each lane, iy = 1 where `reduced`
+/// is set (an argument with a tail y) and 0 elsewhere (y = 0 there).
+#[inline(always)]
+fn kernels(x: Lanes, y: Lanes, reduced: Lanes) -> (Lanes, Lanes) {
     let z = x * x;
     let w = z * z;
-    // __kernel_sin(x, 0, 0).
     let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
     let v = z * x;
-    let sin = x + v * (S1 + z * r);
-    // __kernel_cos(x, 0), whose last term z·r − x·y is z·r for y = 0 (z·r is far from zero in
-    // this range, so subtracting x·0 = ±0 changes nothing).
+    let sin_exact = x + v * (S1 + z * r);
+    let sin_with_tail = x - ((z * (y * 0.5 - v * r) - y) - v * S1);
+    let sin = reduced.select(sin_with_tail, sin_exact);
     let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
     let hz = z * 0.5;
     let w = 1.0 - hz;
-    let cos = w + (((1.0 - w) - hz) + z * r);
-    let ([s_a, s_b], [c_a, c_b]) = (sin.to_array(), cos.to_array());
-    [(s_a, c_a), (s_b, c_b)]
+    let cos = w + (((1.0 - w) - hz) + (z * r - x * y));
+    (sin, cos)
 }
 
 #[cfg(test)]
@@ -103,6 +182,54 @@ mod tests {
             let a = mag(u.next().unwrap()) * if u.next().unwrap() < 0.5 { -1.0 } else { 1.0 };
             let b = mag(u.next().unwrap());
             same(a, b);
+        }
+    }
+
+    #[test]
+    fn equals_libm_bit_for_bit_in_the_first_reduction_band() {
+        // |x| to 3π/4 and a little beyond, each lane in any band: the reduced lanes, the
+        // kernel lanes and mixed pairs.
+        let mut u = uniforms(13);
+        let reach = 2.5;
+        for _ in 0..200_000 {
+            let a = (u.next().unwrap() * 2.0 - 1.0) * reach;
+            let b = (u.next().unwrap() * 2.0 - 1.0) * reach;
+            same(a, b);
+        }
+    }
+
+    #[test]
+    fn equals_libm_at_the_band_edges() {
+        use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+        let bits = |high: u64, low: u64| f64::from_bits(high << 32 | low);
+        let mut edges = vec![FRAC_PI_2, 3.0 * FRAC_PI_4, 2.0 * FRAC_PI_4 + 1e-9, 1.0, 2.0];
+        for high in [
+            0x3fe9_21fb,
+            0x3fe9_21fc,
+            0x3ff9_21fa,
+            0x3ff9_21fb,
+            0x3ff9_21fc,
+            0x4002_d97c,
+            0x4002_d97d,
+        ] {
+            edges.extend([
+                bits(high, 0),
+                bits(high, 0xffff_ffff),
+                bits(high, 0x5444_2d18),
+            ]);
+        }
+        for &x in &edges.clone() {
+            edges.extend([
+                f64::from_bits(x.to_bits() + 1),
+                f64::from_bits(x.to_bits() - 1),
+            ]);
+        }
+        for &x in &edges {
+            for &y in &edges {
+                for (a, b) in [(x, y), (-x, y), (x, -y), (-x, -y), (x, 0.3), (-0.3, -x)] {
+                    same(a, b);
+                }
+            }
         }
     }
 
