@@ -137,6 +137,39 @@ fn a_repeated_call_is_checked_as_fully_as_the_first() {
     assert!(i.set_reals(&u, &[0.0; 3]).is_err());
 }
 
+/// A repeated write lands in each reference's own variable whether its slots are one run (an
+/// array in order, written as one copy), a run from the middle, or out of order.
+#[test]
+fn a_repeated_write_lands_in_each_references_own_variable() {
+    let mut i = initialized();
+    let u = [vr("u[1]"), vr("u[2]"), vr("u[3]")];
+    for refs in [
+        vec![u[0], u[1], u[2]],
+        vec![u[1], u[2]],
+        vec![u[2], u[1], u[0]],
+        vec![u[0], u[2]],
+        vec![u[1]],
+    ] {
+        for round in 0..3 {
+            let values: Vec<f64> = (0..refs.len())
+                .map(|k| 0.1 * (k + 1) as f64 - 0.3 * round as f64)
+                .collect();
+            i.set_reals(&[u[0], u[1], u[2]], &[0.9; 3]).unwrap();
+            i.set_reals(&refs, &values).unwrap();
+            i.set_reals(&refs, &values).unwrap();
+            for r in u {
+                let mut one = [f64::NAN];
+                i.get_reals(&[r], &mut one).unwrap();
+                let want = refs.iter().position(|&x| x == r).map_or(0.9, |k| values[k]);
+                assert_eq!(
+                    one[0], want,
+                    "references {refs:?}, round {round}, reference {r}"
+                );
+            }
+        }
+    }
+}
+
 /// A read of several arrays (the runner's logged outputs: runs of the `Io` block with gaps), or
 /// with a variable outside the `Io` block, returns on every repeat what one-by-one reads return.
 #[test]

@@ -201,6 +201,9 @@ struct SetMemo {
     hi: [f64; KEPT],
     /// One of them feeds an output directly (`Variable::feeds_output`).
     feeds: bool,
+    /// The first slot when the slots are one run (slot, slot + 1, …: an array's elements), so
+    /// that the values are written as one copy.
+    run: Option<u16>,
 }
 
 impl SetMemo {
@@ -212,6 +215,7 @@ impl SetMemo {
         lo: [0.0; KEPT],
         hi: [0.0; KEPT],
         feeds: false,
+        run: None,
     };
 
     /// Does this call repeat the memorised references in the memorised state, with every value
@@ -661,9 +665,14 @@ impl<M: FmuModel> Instance<M> {
             self.values_changed();
             // The memo holds only slots inside the `Io` block (`set_reals_checked`).
             let io = self.model.io_mut();
-            for (&value, &slot) in values.iter().zip(&self.set_memo.slots) {
-                if let Some(v) = io.get_mut(usize::from(slot)) {
-                    *v = value;
+            let run = self.set_memo.run.map(usize::from);
+            if let Some(dst) = run.and_then(|base| io.get_mut(base..base + values.len())) {
+                dst.copy_from_slice(values);
+            } else {
+                for (&value, &slot) in values.iter().zip(&self.set_memo.slots) {
+                    if let Some(v) = io.get_mut(usize::from(slot)) {
+                        *v = value;
+                    }
                 }
             }
             self.set_memo.feeds
@@ -714,6 +723,10 @@ impl<M: FmuModel> Instance<M> {
             write_real(&mut self.model, slot, vr, value);
         }
         if memorable {
+            let first = memo.slots[0];
+            let consecutive =
+                (0..split).all(|i| usize::from(memo.slots[i]) == usize::from(first) + i);
+            memo.run = consecutive.then_some(first);
             self.set_memo = memo;
         }
         Ok(memo.feeds)
