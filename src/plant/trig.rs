@@ -29,91 +29,95 @@ const C6: f64 = f64::from_bits(0xbda8_fae9_be88_38d4); // -1.1359647557788194826
 const PIO2_1: f64 = f64::from_bits(0x3ff9_21fb_5440_0000); // 1.57079632673412561417
 const PIO2_1T: f64 = f64::from_bits(0x3dd0_b461_1a62_6331); // 6.07710050650619224932e-11
 
-/// How libm's sincos treats an angle, by the high word of `x` as libm tests it.
-#[derive(Clone, Copy, PartialEq)]
-enum Band {
-    /// 2⁻²⁷·√2 ≤ |x| ≲ π/4: straight to the kernels (n = 0, y = 0).
-    Kernel = 0,
-    /// π/4 ≲ x ≲ 3π/4: x − π/2 to the kernels, n = 1.
-    Above = 1,
-    /// −3π/4 ≲ x ≲ −π/4: x + π/2 to the kernels, n = −1.
-    Below = 2,
-    /// Anything else: tiny, near ±π/2 (libm's cancellation case), beyond 3π/4, ±∞, NaN.
-    Other = 3,
-}
+/// The bands of |x| libm's sincos treats alike, as thresholds on |x| (libm tests the high word
+/// of |x|, and for positive doubles the order of the high words is the order of the values):
+/// - kernel, 2⁻²⁷·√2 ≤ |x| ≲ π/4: straight to the kernels (n = 0, y = 0);
+/// - reduced, π/4 ≲ |x| ≲ 3π/4 except high word 0x3ff921fb (|x| ≈ π/2, where rem_pio2 takes
+///   its cancellation-safe path): x ∓ π/2 to the kernels, n = ±1 with the sign of x;
+/// - anything else (tiny, ≈ ±π/2, beyond 3π/4, ±∞, NaN, which fails every compare): libm.
+const KERNEL_FROM: f64 = f64::from_bits(0x3e46_a09e_0000_0000);
+const REDUCED_FROM: f64 = f64::from_bits(0x3fe9_21fc_0000_0000);
+const NEAR_HALF_PI_FROM: f64 = f64::from_bits(0x3ff9_21fb_0000_0000);
+const NEAR_HALF_PI_TO: f64 = f64::from_bits(0x3ff9_21fc_0000_0000);
+const REDUCED_TO: f64 = f64::from_bits(0x4002_d97d_0000_0000);
 
-/// The high word of |x|, as libm's sincos and rem_pio2 test it.
+/// Lane masks (all bits set where true) of the kernel band and of the reduced band.
 #[inline(always)]
-fn high_word(x: f64) -> u32 {
-    (x.to_bits() >> 32) as u32 & 0x7fff_ffff
+fn bands(x: Lanes) -> (Lanes, Lanes) {
+    let m = x.abs();
+    let kernel = m.simd_ge(Lanes::splat(KERNEL_FROM)) & m.simd_lt(Lanes::splat(REDUCED_FROM));
+    let near_half_pi =
+        m.simd_ge(Lanes::splat(NEAR_HALF_PI_FROM)) & m.simd_lt(Lanes::splat(NEAR_HALF_PI_TO));
+    let reduced = m.simd_ge(Lanes::splat(REDUCED_FROM)) & m.simd_lt(Lanes::splat(REDUCED_TO));
+    (kernel, reduced & !near_half_pi)
 }
-
-/// Whether `x` is in [`Band::Kernel`].
-#[inline(always)]
-fn in_kernel_band(x: f64) -> bool {
-    (0x3e46_a09e..=0x3fe9_21fb).contains(&high_word(x))
-}
-
-#[inline(always)]
-fn band(x: f64) -> Band {
-    let high = high_word(x);
-    if in_kernel_band(x) {
-        Band::Kernel
-    } else if (0x3fe9_21fc..=0x4002_d97c).contains(&high) && high != 0x3ff9_21fb {
-        if x.is_sign_negative() {
-            Band::Below
-        } else {
-            Band::Above
-        }
-    } else {
-        Band::Other
-    }
-}
-
-/// Per band: the reduction's head and tail subtracted (x − 0 is x, exactly), whether the kernels
-/// take a reduced argument (all bits set, as a lane mask), and the quadrant's sign flips of the
-/// swapped sine and cosine (−0.0: the sign bit): n = 1 gives (cos, −sin), n = −1 (−cos, sin).
-const HEAD: [f64; 3] = [0.0, PIO2_1, -PIO2_1];
-const TAIL: [f64; 3] = [0.0, PIO2_1T, -PIO2_1T];
-const REDUCED: [u64; 3] = [0, u64::MAX, u64::MAX];
-const SIN_FLIP: [f64; 3] = [0.0, 0.0, -0.0];
-const COS_FLIP: [f64; 3] = [0.0, -0.0, 0.0];
 
 /// [(sin a, cos a), (sin b, cos b)], each equal to `libm::sincos` of it.
 #[inline]
 pub fn sincos_pair(a: f64, b: f64) -> [(f64, f64); 2] {
-    if in_kernel_band(a) & in_kernel_band(b) {
+    let x = Lanes::from_array([a, b]);
+    let m = x.abs();
+    let kernel = m.simd_ge(Lanes::splat(KERNEL_FROM)) & m.simd_lt(Lanes::splat(REDUCED_FROM));
+    if kernel.to_bitmask() == 0b11 {
         // The usual pose (θ2 and θ3 within π/4): no reduction, no quadrant, no tail.
         let zero = Lanes::splat(0.0);
-        let (sin, cos) = kernels(Lanes::from_array([a, b]), zero, zero);
-        let ([s_a, s_b], [c_a, c_b]) = (sin.to_array(), cos.to_array());
-        return [(s_a, c_a), (s_b, c_b)];
+        return lanes_to_pairs(kernels(x, zero, zero));
     }
     reduced_pair(a, b)
 }
 
-/// [`sincos_pair`] with one angle or both beyond π/4: within 3π/4 (apart from ±π/2's
-/// cancellation case) rem_pio2's first step, the kernels and the quadrant in two lanes; libm
-/// for anything else. Out of line: rarer, and longer.
+/// [`sincos_pair`] with one angle or both beyond π/4: the lanes within 3π/4 (apart from ±π/2's
+/// cancellation case) take rem_pio2's first step, the kernels and the quadrant in two lanes;
+/// any other lane takes libm. Out of line: rarer, and longer.
 #[inline(never)]
 fn reduced_pair(a: f64, b: f64) -> [(f64, f64); 2] {
-    let (band_a, band_b) = (band(a), band(b));
-    if band_a == Band::Other || band_b == Band::Other {
-        return [libm::sincos(a), libm::sincos(b)];
-    }
-    let (i, j) = (band_a as usize, band_b as usize);
-    let pair = |table: &[f64; 3]| Lanes::from_array([table[i], table[j]]);
-    let reduced = Lanes::from_bits(wide::u64x2::from([REDUCED[i], REDUCED[j]]));
-    // rem_pio2's (y0, y1) for |x| ≲ 3π/4: y0 + y1 = x − nπ/2 to 85 bits; (x, 0) when n = 0.
     let x = Lanes::from_array([a, b]);
-    let head = x - pair(&HEAD);
-    let y0 = head - pair(&TAIL);
-    let y1 = (head - y0) - pair(&TAIL);
+    let (kernel, reduced) = bands(x);
+    let other = !(kernel | reduced);
+    match other.to_bitmask() {
+        0b00 => two_bands(x, reduced),
+        // The other lane as a kernel angle (0.5), replaced by libm's value.
+        0b01 => {
+            let x = other.select(Lanes::splat(0.5), x);
+            let [_, second] = two_bands(x, reduced);
+            [libm::sincos(a), second]
+        }
+        0b10 => {
+            let x = other.select(Lanes::splat(0.5), x);
+            let [first, _] = two_bands(x, reduced);
+            [first, libm::sincos(b)]
+        }
+        _ => [libm::sincos(a), libm::sincos(b)],
+    }
+}
+
+/// Both lanes in the kernel band or the reduced band (`reduced`, a lane mask).
+#[inline(always)]
+fn two_bands(x: Lanes, reduced: Lanes) -> [(f64, f64); 2] {
+    // rem_pio2 for |x| ≲ 3π/4: (y0, y1) with y0 + y1 = x − nπ/2 to 85 bits, the head and tail
+    // of π/2 taken with the sign of x; where not reduced they are +0, and (y0, y1) = (x, 0).
+    let sign = x & Lanes::splat(-0.0);
+    let head = (Lanes::splat(PIO2_1) | sign) & reduced;
+    let tail = (Lanes::splat(PIO2_1T) | sign) & reduced;
+    let z = x - head;
+    let y0 = z - tail;
+    let y1 = (z - y0) - tail;
     let (sin, cos) = kernels(y0, y1, reduced);
-    // sincos's quadrant: n = 0 keeps (sin, cos); n = ±1 swaps them, one of the two negated.
-    let sin_out = reduced.select(cos, sin) ^ pair(&SIN_FLIP);
-    let cos_out = reduced.select(sin, cos) ^ pair(&COS_FLIP);
-    let ([s_a, s_b], [c_a, c_b]) = (sin_out.to_array(), cos_out.to_array());
+    // sincos's quadrant: n = 0 keeps (sin, cos); n = 1 gives (cos, −sin), n = −1 (−cos, sin):
+    // the sign bit flipped where the angle is reduced and negative (the sine) or positive (the
+    // cosine).
+    let sin_flip = sign & reduced;
+    let cos_flip = (sign ^ Lanes::splat(-0.0)) & reduced;
+    lanes_to_pairs((
+        reduced.select(cos, sin) ^ sin_flip,
+        reduced.select(sin, cos) ^ cos_flip,
+    ))
+}
+
+/// (sines, cosines) in lanes as [(sin a, cos a), (sin b, cos b)].
+#[inline(always)]
+fn lanes_to_pairs((sin, cos): (Lanes, Lanes)) -> [(f64, f64); 2] {
+    let ([s_a, s_b], [c_a, c_b]) = (sin.to_array(), cos.to_array());
     [(s_a, c_a), (s_b, c_b)]
 }
 
