@@ -138,29 +138,39 @@ fn a_repeated_call_is_checked_as_fully_as_the_first() {
 }
 
 /// A repeated write lands in each reference's own variable whether its slots are one run (an
-/// array in order, written as one copy), a run from the middle, or out of order.
+/// array in order, written as one copy when it is 4 or more long), a run from the middle, or out
+/// of order: the controller's nine state inputs, read back one by one.
 #[test]
 fn a_repeated_write_lands_in_each_references_own_variable() {
-    let mut i = initialized();
-    let u = [vr("u[1]"), vr("u[2]"), vr("u[3]")];
+    type C = PismcController;
+    let mut i = common::initialized::<C>();
+    let names = ["theta_m", "omega_m", "alpha_m"]
+        .iter()
+        .flat_map(|base| (1..=3).map(move |k| format!("{base}[{k}]")));
+    let all: Vec<u32> = names.map(|n| vr_of::<C>(&n)).collect();
+    let reversed: Vec<u32> = all.iter().rev().copied().collect();
     for refs in [
-        vec![u[0], u[1], u[2]],
-        vec![u[1], u[2]],
-        vec![u[2], u[1], u[0]],
-        vec![u[0], u[2]],
-        vec![u[1]],
+        all.clone(),
+        all[2..7].to_vec(),
+        reversed,
+        vec![all[4], all[1], all[8], all[0]],
+        all[3..5].to_vec(),
+        vec![all[6]],
     ] {
         for round in 0..3 {
             let values: Vec<f64> = (0..refs.len())
-                .map(|k| 0.1 * (k + 1) as f64 - 0.3 * round as f64)
+                .map(|k| 0.01 * (k + 1) as f64 - 0.03 * round as f64)
                 .collect();
-            i.set_reals(&[u[0], u[1], u[2]], &[0.9; 3]).unwrap();
+            i.set_reals(&all, &[0.09; 9]).unwrap();
             i.set_reals(&refs, &values).unwrap();
             i.set_reals(&refs, &values).unwrap();
-            for r in u {
+            for &r in &all {
                 let mut one = [f64::NAN];
                 i.get_reals(&[r], &mut one).unwrap();
-                let want = refs.iter().position(|&x| x == r).map_or(0.9, |k| values[k]);
+                let want = refs
+                    .iter()
+                    .position(|&x| x == r)
+                    .map_or(0.09, |k| values[k]);
                 assert_eq!(
                     one[0], want,
                     "references {refs:?}, round {round}, reference {r}"

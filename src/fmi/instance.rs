@@ -234,6 +234,34 @@ impl SetMemo {
     }
 }
 
+/// `dst.copy_from_slice(src)` for the few values of one call (at most [`KEPT`]) as blocks of 8,
+/// 4, 2 and 1 values, each a fixed-size copy inlined: no call into the C library's memcpy, whose
+/// vector stores the model's next reads would have to wait for.
+#[inline(always)]
+fn copy_short(dst: &mut [f64], src: &[f64]) {
+    let mut at = 0;
+    copy_block::<8>(dst, src, &mut at);
+    copy_block::<8>(dst, src, &mut at);
+    copy_block::<4>(dst, src, &mut at);
+    copy_block::<2>(dst, src, &mut at);
+    copy_block::<1>(dst, src, &mut at);
+}
+
+/// `K` values from `at` on, if both slices have them; `at` moves past them.
+#[inline(always)]
+fn copy_block<const K: usize>(dst: &mut [f64], src: &[f64], at: &mut usize) {
+    let d = dst
+        .get_mut(*at..*at + K)
+        .and_then(|d| <&mut [f64; K]>::try_from(d).ok());
+    let s = src
+        .get(*at..*at + K)
+        .and_then(|s| <&[f64; K]>::try_from(s).ok());
+    if let (Some(d), Some(s)) = (d, s) {
+        *d = *s;
+        *at += K;
+    }
+}
+
 /// The spacing of doubles at `t` (an ulp).
 fn ulp(t: f64) -> f64 {
     let t = t.abs();
@@ -667,7 +695,7 @@ impl<M: FmuModel> Instance<M> {
             let io = self.model.io_mut();
             let run = self.set_memo.run.map(usize::from);
             if let Some(dst) = run.and_then(|base| io.get_mut(base..base + values.len())) {
-                dst.copy_from_slice(values);
+                copy_short(dst, values);
             } else {
                 for (&value, &slot) in values.iter().zip(&self.set_memo.slots) {
                     if let Some(v) = io.get_mut(usize::from(slot)) {
@@ -726,7 +754,8 @@ impl<M: FmuModel> Instance<M> {
             let first = memo.slots[0];
             let consecutive =
                 (0..split).all(|i| usize::from(memo.slots[i]) == usize::from(first) + i);
-            memo.run = consecutive.then_some(first);
+            // A shorter run is written as quickly slot by slot.
+            memo.run = (consecutive && split >= 4).then_some(first);
             self.set_memo = memo;
         }
         Ok(memo.feeds)
@@ -1257,4 +1286,23 @@ fn validate_snapshot<M: FmuModel>(s: &Snapshot<M>) -> Result<(), String> {
         }
     }
     s.model.validate()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::copy_short;
+
+    #[test]
+    fn copy_short_copies_every_length_up_to_kept() {
+        for n in 0..=super::KEPT {
+            let src: Vec<f64> = (0..n).map(|k| k as f64 + 0.5).collect();
+            let mut dst = vec![f64::NAN; n];
+            copy_short(&mut dst, &src);
+            assert_eq!(dst, src, "length {n}");
+        }
+        // Unequal lengths: the shorter one's worth, nothing beyond it.
+        let mut dst = [0.0; 5];
+        copy_short(&mut dst, &[1.0, 2.0, 3.0]);
+        assert_eq!(dst, [1.0, 2.0, 3.0, 0.0, 0.0]);
+    }
 }

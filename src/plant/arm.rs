@@ -8,7 +8,6 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::params::ArmParams;
-use super::trig::{self, Lanes};
 
 mod partials;
 pub use partials::InverseDynamicsPartials;
@@ -26,15 +25,14 @@ pub struct ArmDynamics {
 
 /// The sines and cosines of the link angles θ2 and θ3, the pose's only trigonometry, with the
 /// angles they are of: a pose nearby is evaluated from them by angle addition ([`PoseTrig::near`]).
-/// Each pair is [joint 2, joint 3], evaluated in two lanes at once ([`super::trig`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PoseTrig {
-    /// θ2, θ3, rad.
-    theta: [f64; 2],
-    /// sin θ2, sin θ3.
-    sin: [f64; 2],
-    /// cos θ2, cos θ3.
-    cos: [f64; 2],
+    theta2: f64,
+    theta3: f64,
+    s2: f64,
+    c2: f64,
+    s3: f64,
+    c3: f64,
 }
 
 /// Largest |δ| that [`PoseTrig::near`] takes by angle addition (its series is then exact to
@@ -47,58 +45,57 @@ impl PoseTrig {
         // The libm crate's sincos (musl's algorithms in Rust, < 1 ulp) rather than the host's
         // libm: the plant's arithmetic then does not depend on the host's libm or on which
         // sincos build it picks for the CPU. Both angles in one pass, bit for bit libm's.
-        let [(s2, c2), (s3, c3)] = trig::sincos_pair(theta[1], theta[2]);
+        let [j2, j3] = super::trig::sincos_pair(theta[1], theta[2]);
+        Self::at(theta, j2, j3)
+    }
+
+    fn at(theta: &Vector3<f64>, (s2, c2): (f64, f64), (s3, c3): (f64, f64)) -> Self {
         Self {
-            theta: [theta[1], theta[2]],
-            sin: [s2, s3],
-            cos: [c2, c3],
+            theta2: theta[1],
+            theta3: theta[2],
+            s2,
+            c2,
+            s3,
+            c3,
         }
     }
 
     /// [sin θ2, cos θ2, sin θ3, cos θ3].
     pub fn sin_cos(&self) -> [f64; 4] {
-        [self.sin[0], self.cos[0], self.sin[1], self.cos[1]]
+        [self.s2, self.c2, self.s3, self.c3]
     }
 
     /// Whether these are the sines and cosines of exactly these link angles.
     pub fn is_of(&self, theta: &Vector3<f64>) -> bool {
-        self.theta == [theta[1], theta[2]]
+        self.theta2 == theta[1] && self.theta3 == theta[2]
     }
 
     /// sin and cos at link angles θ near these: sin(a + δ) = sin a cos δ + cos a sin δ (and cos
-    /// likewise) with cos δ and sin δ from their series, for |δ| ≤ 1/64 (the series to δ⁶ leave
-    /// a remainder below δ⁸/8! < 1e-19); the RK4 stages of a sub-step lie a few 1e-4 rad from
-    /// its start. Within a few ulp of [`PoseTrig::of`], at a fraction of its cost; an angle
-    /// farther away (or NaN) gets its own sin and cos.
+    /// likewise) with cos δ and sin δ from their series, for |δ| ≤ 1/64; the RK4 stages of a
+    /// sub-step lie a few 1e-4 rad from its start. Within a few ulp of [`PoseTrig::of`], at a
+    /// fraction of its cost; an angle farther away gets its own sin and cos.
     #[inline(always)]
     pub fn near(&self, theta: &Vector3<f64>) -> Self {
-        let target = [theta[1], theta[2]];
-        let delta = Lanes::from_array(target) - Lanes::from_array(self.theta);
+        let joint2 = shifted(self.s2, self.c2, theta[1] - self.theta2)
+            .unwrap_or_else(|| libm::sincos(theta[1]));
+        let joint3 = shifted(self.s3, self.c3, theta[2] - self.theta3)
+            .unwrap_or_else(|| libm::sincos(theta[2]));
+        Self::at(theta, joint2, joint3)
+    }
+}
+
+/// (sin(a + δ), cos(a + δ)) from (sin a, cos a) for |δ| ≤ [`NEAR`] (None beyond it, or NaN): the
+/// series to δ⁶ leave a remainder below δ⁸/8! < 1e-19.
+#[inline]
+fn shifted(s: f64, c: f64, delta: f64) -> Option<(f64, f64)> {
+    // One compare: a NaN δ is not within NEAR either, and gets None.
+    if delta.abs() <= NEAR {
         let d2 = delta * delta;
         let cos_d = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0)));
         let sin_d = delta * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 * (1.0 / 5040.0))));
-        let (sin, cos) = (Lanes::from_array(self.sin), Lanes::from_array(self.cos));
-        let mut shifted = Self {
-            theta: target,
-            sin: (sin * cos_d + cos * sin_d).to_array(),
-            cos: (cos * cos_d - sin * sin_d).to_array(),
-        };
-        // One test for both lanes: a NaN δ is not within NEAR either.
-        let within = delta.abs().simd_le(Lanes::splat(NEAR)).to_bitmask();
-        if within != 0b11 {
-            shifted.own_sin_cos_beyond_near(within);
-        }
-        shifted
-    }
-
-    /// The lanes outside `within` (a bitmask, lane 0 the lowest bit) from libm.
-    #[cold]
-    fn own_sin_cos_beyond_near(&mut self, within: u32) {
-        for lane in 0..2 {
-            if within >> lane & 1 == 0 {
-                (self.sin[lane], self.cos[lane]) = libm::sincos(self.theta[lane]);
-            }
-        }
+        Some((s * cos_d + c * sin_d, c * cos_d - s * sin_d))
+    } else {
+        None
     }
 }
 
@@ -119,7 +116,7 @@ impl Trig {
     }
 
     fn from_pose(p: &PoseTrig) -> Self {
-        let ([s2, s3], [c2, c3]) = (p.sin, p.cos);
+        let (s2, c2, s3, c3) = (p.s2, p.c2, p.s3, p.c3);
         // Angle addition instead of a third sin_cos: same accuracy (a few ulp), and cheaper.
         let s23 = s2 * c3 + c2 * s3;
         let c23 = c2 * c3 - s2 * s3;

@@ -9,7 +9,7 @@
 
 // Two f64 lanes, one per angle: an SSE2 register on x86-64 (LLVM's SLP vectorizer does not
 // pack these chains by itself), each operation the IEEE one on each lane.
-pub use wide::f64x2 as Lanes;
+use wide::f64x2 as Lanes;
 
 // The kernels' coefficients, as libm's k_sin.rs and k_cos.rs give their bits.
 const S1: f64 = f64::from_bits(0xbfc5_5555_5555_5549); // -1.66666666666666324348e-1
