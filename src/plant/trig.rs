@@ -5,7 +5,7 @@
 //! a tail) and its two kernel polynomials (FreeBSD's `__kernel_sin` and `__kernel_cos`), then a
 //! swap of the two for the quadrant. Here both angles go through that in step, in two lanes, with
 //! the same operations in the same order; IEEE arithmetic being exact per operation, each lane's
-//! results are libm's own. Any other angle (or a pair with one) goes to libm.
+//! results are libm's own. Any other angle goes to libm, alone.
 
 // Two f64 lanes, one per angle: an SSE2 register on x86-64 (LLVM's SLP vectorizer does not
 // pack these chains by itself), each operation the IEEE one on each lane.
@@ -41,11 +41,17 @@ const NEAR_HALF_PI_FROM: f64 = f64::from_bits(0x3ff9_21fb_0000_0000);
 const NEAR_HALF_PI_TO: f64 = f64::from_bits(0x3ff9_21fc_0000_0000);
 const REDUCED_TO: f64 = f64::from_bits(0x4002_d97d_0000_0000);
 
-/// Lane masks (all bits set where true) of the kernel band and of the reduced band.
+/// The lane mask (all bits set where true) of the kernel band, for `m` = |x|.
+#[inline(always)]
+fn kernel_band(m: Lanes) -> Lanes {
+    m.simd_ge(Lanes::splat(KERNEL_FROM)) & m.simd_lt(Lanes::splat(REDUCED_FROM))
+}
+
+/// Lane masks of the kernel band and of the reduced band.
 #[inline(always)]
 fn bands(x: Lanes) -> (Lanes, Lanes) {
     let m = x.abs();
-    let kernel = m.simd_ge(Lanes::splat(KERNEL_FROM)) & m.simd_lt(Lanes::splat(REDUCED_FROM));
+    let kernel = kernel_band(m);
     let near_half_pi =
         m.simd_ge(Lanes::splat(NEAR_HALF_PI_FROM)) & m.simd_lt(Lanes::splat(NEAR_HALF_PI_TO));
     let reduced = m.simd_ge(Lanes::splat(REDUCED_FROM)) & m.simd_lt(Lanes::splat(REDUCED_TO));
@@ -56,9 +62,7 @@ fn bands(x: Lanes) -> (Lanes, Lanes) {
 #[inline]
 pub fn sincos_pair(a: f64, b: f64) -> [(f64, f64); 2] {
     let x = Lanes::from_array([a, b]);
-    let m = x.abs();
-    let kernel = m.simd_ge(Lanes::splat(KERNEL_FROM)) & m.simd_lt(Lanes::splat(REDUCED_FROM));
-    if kernel.to_bitmask() == 0b11 {
+    if kernel_band(x.abs()).to_bitmask() == 0b11 {
         // The usual pose (θ2 and θ3 within π/4): no reduction, no quadrant, no tail.
         let zero = Lanes::splat(0.0);
         return lanes_to_pairs(kernels(x, zero, zero));
@@ -129,9 +133,9 @@ fn kernels(x: Lanes, y: Lanes, reduced: Lanes) -> (Lanes, Lanes) {
     let w = z * z;
     let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
     let v = z * x;
-    let sin_exact = x + v * (S1 + z * r);
+    let sin_without_tail = x + v * (S1 + z * r);
     let sin_with_tail = x - ((z * (y * 0.5 - v * r) - y) - v * S1);
-    let sin = reduced.select(sin_with_tail, sin_exact);
+    let sin = reduced.select(sin_with_tail, sin_without_tail);
     let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
     let hz = z * 0.5;
     let w = 1.0 - hz;
