@@ -1,7 +1,7 @@
 """Throughput benchmarks (issue 5): every figure measured in this one run, medians and ratios.
 
     hydro-pismc bench [--repeat 5] [--numpy-repeat 3]
-        [--no-criterion] [--json out/bench.json]
+        [--no-criterion] [--no-instructions] [--json out/bench.json]
 
 1. Criterion (``cargo bench --bench plant``, ``cargo bench --bench fmu``; medians from
    ``target/criterion/*/new/estimates.json``): the model right-hand side, one RK4 step, each FMU's
@@ -14,6 +14,10 @@
    both pairs, loop alone and with instantiate + initialize, and the first run with loading
    (unzip + dlopen); its speed-up over fmpy.
 4. The numpy reference (``hydro_pismc.apps.numpy_reference``): the same loop in plain numpy.
+5. Callgrind's instructions per closed-loop step (over the packaged FMUs' C ABI, and in-process),
+   per plant doStep and per controller doStep (``hydro_pismc.apps.instructions``, as
+   ``hydro-pismc instructions`` measures them; needs valgrind): counts that do not move with the
+   machine's speed, against the goal of at most 4,000 per closed-loop step over the C ABI.
 
 Real and pass-through runs alternate, and each fmpy round is followed by a native run, so a drift
 of the machine's speed hits both sides of every ratio alike.
@@ -24,6 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -32,6 +37,7 @@ from pathlib import Path
 
 from ..cosim import Scenario, run
 from . import CARGO_TARGET, REPO
+from . import instructions
 
 DIST = REPO / "dist"
 RUNNER = CARGO_TARGET / "release" / "hydro-pismc-run"
@@ -176,11 +182,16 @@ def numpy_loop(repeat: int, t_end: float = 4.0) -> float:
     return median(times)
 
 
+# Issue 18's goal for instructions per closed-loop step over the packaged FMUs' C ABI.
+INSTRUCTION_GOAL = 4000
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeat", type=int, default=5, help="runs per fmpy/native measurement (median)")
     ap.add_argument("--numpy-repeat", type=int, default=3)
     ap.add_argument("--no-criterion", action="store_true", help="skip cargo bench (the slowest part)")
+    ap.add_argument("--no-instructions", action="store_true", help="skip the callgrind counts")
     ap.add_argument("--json", type=Path, help="also write every figure here")
     args = ap.parse_args(argv)
     for f in ("HydraulicManipulator", "PismcController", "PassThroughPlant", "PassThroughController"):
@@ -200,6 +211,9 @@ def main(argv: list[str] | None = None) -> int:
     fig["native_command_s"] = native_single_process(runner, *real, repeat=args.repeat)
     fig["fmpy"] = fmpy_loops(args.repeat, runner)
     fig["numpy_s"] = numpy_loop(args.numpy_repeat)
+    if not args.no_instructions and shutil.which("valgrind") is not None:
+        log("callgrind instructions per step")
+        fig["instructions_per_step"] = instructions.figures()
 
     # -- report ---------------------------------------------------------------------------------
     lines = ["", "== hydro-pismc throughput (medians; 4 s closed loop = 40,000 steps at h = 1e-4, "
@@ -250,6 +264,15 @@ def main(argv: list[str] | None = None) -> int:
         f"numpy loop: {fig['numpy_s']:.2f} s = {fig['numpy_s'] / f['real']:.1f}x the fmpy loop, "
         f"{fig['numpy_s'] / nr['median_loop_s']:.0f}x the native runner",
     ]
+    counts = fig.get("instructions_per_step")
+    if counts:
+        native_count = counts[instructions.NATIVE]
+        lines += ["", "-- instructions per step (callgrind; hydro-pismc instructions) --"]
+        lines += [f"{k}: {v:.1f}" for k, v in counts.items()]
+        lines.append(f"goal <= {INSTRUCTION_GOAL:,} per closed-loop step over the C ABI: "
+                     f"{'met' if native_count <= INSTRUCTION_GOAL else 'NOT met'} ({native_count:,.1f})")
+    elif not args.no_instructions:
+        lines += ["", "-- instructions per step: not counted (valgrind not found: apt install valgrind) --"]
     print("\n".join(lines))
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)

@@ -93,6 +93,17 @@ def native_runner_per_step(t_ends: tuple[float, float] = (0.3, 0.5), h: float = 
     return (totals[1] - totals[0]) / (round(t_ends[1] / h) - round(t_ends[0] / h))
 
 
+# The figure issue 18 sets a goal for (at most 4,000).
+NATIVE = "closed-loop step, native runner over the C ABI"
+
+
+def figures(steps: tuple[int, int] = (2000, 6000)) -> dict[str, float]:
+    """Every count: in-process (closed-loop step, plant doStep, controller doStep) and `NATIVE`."""
+    counts = per_step(steps)
+    counts[NATIVE] = native_runner_per_step()
+    return counts
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--steps", type=int, nargs=2, default=(2000, 6000), metavar=("N1", "N2"))
@@ -101,12 +112,11 @@ def main(argv: list[str] | None = None) -> int:
     if shutil.which("valgrind") is None:
         print("valgrind not found: apt install valgrind", file=sys.stderr)
         return 2
-    figures = per_step(tuple(args.steps))
-    figures["closed-loop step, native runner over the C ABI"] = native_runner_per_step()
-    for k, v in figures.items():
+    counts = figures(tuple(args.steps))
+    for k, v in counts.items():
         print(f"{k:>48}: {v:8.1f} instructions")
     if args.json:
-        args.json.write_text(json.dumps(figures, indent=2) + "\n")
+        args.json.write_text(json.dumps(counts, indent=2) + "\n")
     return 0
 
 
