@@ -201,8 +201,8 @@ struct SetMemo {
     hi: [f64; KEPT],
     /// One of them feeds an output directly (`Variable::feeds_output`).
     feeds: bool,
-    /// The first slot when the slots are one run (slot, slot + 1, …: an array's elements), so
-    /// that the values are written as one copy.
+    /// The first slot when the slots are one run of at least 4 (slot, slot + 1, …: an array's
+    /// elements), so that the values are written as block copies ([`copy_short`]).
     run: Option<u16>,
 }
 
@@ -235,10 +235,12 @@ impl SetMemo {
 }
 
 /// `dst.copy_from_slice(src)` for the few values of one call (at most [`KEPT`]) as blocks of 8,
-/// 4, 2 and 1 values, each a fixed-size copy inlined: no call into the C library's memcpy, whose
-/// vector stores the model's next reads would have to wait for.
+/// 8, 4, 2 and 1 values, each a fixed-size copy inlined: no call into the C library's memcpy,
+/// whose vector stores the model's next reads would have to wait for.
 #[inline(always)]
 fn copy_short(dst: &mut [f64], src: &[f64]) {
+    // The blocks add up to 23: every length up to 16 is a sum of them.
+    const { assert!(KEPT <= 16) };
     let mut at = 0;
     copy_block::<8>(dst, src, &mut at);
     copy_block::<8>(dst, src, &mut at);
