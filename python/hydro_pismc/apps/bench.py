@@ -182,10 +182,6 @@ def numpy_loop(repeat: int, t_end: float = 4.0) -> float:
     return median(times)
 
 
-# Issue 18's goal for instructions per closed-loop step over the packaged FMUs' C ABI.
-INSTRUCTION_GOAL = 4000
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--repeat", type=int, default=5, help="runs per fmpy/native measurement (median)")
@@ -269,8 +265,8 @@ def main(argv: list[str] | None = None) -> int:
         native_count = counts[instructions.NATIVE]
         lines += ["", "-- instructions per step (callgrind; hydro-pismc instructions) --"]
         lines += [f"{k}: {v:.1f}" for k, v in counts.items()]
-        lines.append(f"goal <= {INSTRUCTION_GOAL:,} per closed-loop step over the C ABI: "
-                     f"{'met' if native_count <= INSTRUCTION_GOAL else 'NOT met'} ({native_count:,.1f})")
+        lines.append(f"goal <= {instructions.NATIVE_GOAL:,} per closed-loop step over the C ABI: "
+                     f"{'met' if native_count <= instructions.NATIVE_GOAL else 'NOT met'} ({native_count:,.1f})")
     elif not args.no_instructions:
         lines += ["", "-- instructions per step: not counted (valgrind not found: apt install valgrind) --"]
     print("\n".join(lines))

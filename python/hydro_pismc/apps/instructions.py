@@ -93,8 +93,9 @@ def native_runner_per_step(t_ends: tuple[float, float] = (0.3, 0.5), h: float = 
     return (totals[1] - totals[0]) / (round(t_ends[1] / h) - round(t_ends[0] / h))
 
 
-# The figure issue 18 sets a goal for (at most 4,000).
+# The figure issue 18 sets a goal for, and the goal.
 NATIVE = "closed-loop step, native runner over the C ABI"
+NATIVE_GOAL = 4000
 
 
 def figures(steps: tuple[int, int] = (2000, 6000)) -> dict[str, float]:
